@@ -1,0 +1,8 @@
+use resbench::reservoir::REGISTRY;
+
+pub fn main() -> resbench::Result<()> {
+    for spec in REGISTRY {
+        println!("{:<10} {}", spec.name, spec.about);
+    }
+    Ok(())
+}

@@ -1,0 +1,131 @@
+//! One trial, the protocol every model goes through identically (DESIGN.md "Protocol"):
+//!
+//! 1. torques are copied and the scenario's faults applied in physical units (N·m);
+//! 2. the model's encoding is fitted on the *fault-free* training torques and applied;
+//! 3. the reservoir runs once over the whole sequence from a fresh state (train then test, as
+//!    the paper's single NEST simulation);
+//! 4. targets are min–max scaled per leg with training statistics;
+//! 5. the ridge readout is fitted on the training states (washout dropped) and predicts every
+//!    sample; metrics are computed on the train, validation and test parts.
+
+use std::time::Instant;
+
+use ndarray::{s, Array2};
+
+use crate::data::encoding::FittedEncoding;
+use crate::data::normalise::MinMax;
+use crate::data::split::Split;
+use crate::data::Dataset;
+use crate::error::{Error, Result};
+use crate::metrics::{metrics, Metrics};
+use crate::readout::Ridge;
+use crate::reservoir::{Ops, Reservoir};
+use crate::scenario::Fault;
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct TrialSpec<'a> {
+    /// The data.
+    pub dataset: &'a Dataset,
+    /// Which samples train, validate and test.
+    pub split: Split,
+    /// The readout.
+    pub ridge: Ridge,
+    /// Sensor faults (absolute sample indices of the dataset), applied to the inputs.
+    pub faults: Vec<Fault>,
+}
+
+/// Wall-clock time of each stage, in seconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct Timings {
+    /// Encoding + reservoir run over all samples.
+    pub run_s: f64,
+    /// Ridge fit.
+    pub fit_s: f64,
+}
+
+/// What one trial produced.
+#[derive(Debug, Clone)]
+pub struct TrialOutcome {
+    /// Metrics on the training part ("learning" in the paper's Table I).
+    pub train: Metrics,
+    /// Metrics on the validation tail, if the split has one.
+    pub val: Option<Metrics>,
+    /// Metrics on the test part.
+    pub test: Metrics,
+    /// Scaled targets of every sample (n × 4).
+    pub target: Array2<f64>,
+    /// Readout predictions of every sample (n × 4), in target units.
+    pub prediction: Array2<f64>,
+    /// Reservoir states of every sample (n × state_dim).
+    pub states: Array2<f64>,
+    /// Work done by the reservoir run.
+    pub ops: Ops,
+    /// Trainable readout weights (including bias).
+    pub trainable_params: usize,
+    /// True when every state is zero (e.g. an entirely silent liquid): the readout can only
+    /// predict its bias, and R is 0 by definition.
+    pub silent: bool,
+    /// Stage timings.
+    pub timings: Timings,
+}
+
+/// Run one trial.
+pub fn run_trial(model: &dyn Reservoir, spec: &TrialSpec) -> Result<TrialOutcome> {
+    let ds = spec.dataset;
+    let n = ds.len();
+    let split = &spec.split;
+    if split.test.end > n {
+        return Err(Error::param("split", format!("{:?}", split), &format!("ranges inside the {n} samples")));
+    }
+    let washout = model.washout();
+    if washout + 2 > split.train.len() {
+        return Err(Error::param(
+            "washout",
+            washout,
+            &format!("fewer than the {} training samples (minus 2)", split.train.len()),
+        ));
+    }
+
+    let start = Instant::now();
+    let enc: FittedEncoding = model.encoding().fit(ds.torques.slice(s![split.train.clone(), ..]));
+    let mut torques = ds.torques.clone();
+    for f in &spec.faults {
+        f.apply(torques.view_mut())?;
+    }
+    let inputs = enc.apply(torques.view());
+    let run = model.run(inputs.view())?;
+    let run_s = start.elapsed().as_secs_f64();
+    if run.states.nrows() != n || run.states.ncols() != model.state_dim() {
+        return Err(Error::numerical(
+            model.name(),
+            format!("run returned {:?} states for {n} samples × {} features", run.states.dim(), model.state_dim()),
+        ));
+    }
+    if run.states.iter().any(|v| !v.is_finite()) {
+        return Err(Error::numerical(model.name(), "the reservoir produced non-finite states"));
+    }
+
+    let scaler = MinMax::fit(ds.grf.slice(s![split.train.clone(), ..]));
+    let target = scaler.apply(ds.grf.view());
+    let fit_rows = split.train.start + washout..split.train.end;
+
+    let start = Instant::now();
+    let readout = spec.ridge.fit(run.states.slice(s![fit_rows.clone(), ..]), target.slice(s![fit_rows.clone(), ..]))?;
+    let fit_s = start.elapsed().as_secs_f64();
+    let prediction = readout.predict(run.states.view());
+
+    let part = |r: std::ops::Range<usize>| metrics(target.slice(s![r.clone(), ..]), prediction.slice(s![r, ..]));
+    Ok(TrialOutcome {
+        train: part(fit_rows),
+        val: (!split.val.is_empty()).then(|| part(split.val.clone())),
+        test: part(split.test.clone()),
+        silent: run.states.iter().all(|v| *v == 0.0),
+        trainable_params: readout.trainable_params(),
+        ops: run.ops,
+        states: run.states,
+        target,
+        prediction,
+        timings: Timings { run_s, fit_s },
+    })
+}

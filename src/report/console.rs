@@ -1,0 +1,21 @@
+//! Plain-text tables for the terminal.
+
+use crate::data::channels::LEGS;
+use crate::metrics::{LegMetrics, Metrics};
+
+/// A per-leg table of MSE, STD (%), signed-error std and R, one block per named part
+/// ("learning", "test", …), with the four-leg mean last.
+pub fn leg_table(parts: &[(&str, &Metrics)]) -> String {
+    let mut out = String::new();
+    out.push_str(&format!("{:<10} {:<5} {:>10} {:>8} {:>10} {:>8}\n", "part", "leg", "MSE", "STD %", "err std", "R"));
+    for (name, m) in parts {
+        let row = |leg: &str, x: &LegMetrics| {
+            format!("{:<10} {:<5} {:>10.5} {:>8.2} {:>10.5} {:>8.4}\n", name, leg, x.mse, x.std_pct, x.signed_std, x.r)
+        };
+        for (l, x) in m.legs.iter().enumerate() {
+            out.push_str(&row(LEGS[l], x));
+        }
+        out.push_str(&row("mean", &m.mean));
+    }
+    out
+}

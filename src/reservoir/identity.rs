@@ -1,0 +1,64 @@
+//! `identity`: the memory-less baseline. The state is the encoded current torques, so the ridge
+//! readout on it is a linear map from the 12 current torques to the 4 GRFs.
+
+use ndarray::ArrayView2;
+
+use super::{check_inputs, params, ModelSpec, Ops, ParamMap, Reservoir, Run};
+use crate::data::channels::N_TORQUES;
+use crate::data::encoding::Encoding;
+use crate::error::Result;
+
+/// `identity` has no hyperparameters; any key is an error.
+#[derive(Debug, Clone, Default, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct IdentityParams {}
+
+/// The identity "reservoir".
+#[derive(Debug, Clone)]
+pub struct Identity {
+    input_dim: usize,
+}
+
+impl Identity {
+    /// For `input_dim` channels.
+    pub fn new(input_dim: usize) -> Self {
+        Identity { input_dim }
+    }
+}
+
+fn build(p: &ParamMap, _seed: u64) -> Result<Box<dyn Reservoir>> {
+    let _: IdentityParams = params::from_map("identity", p)?;
+    Ok(Box::new(Identity::new(N_TORQUES)))
+}
+
+/// Registry entry.
+pub const SPEC: ModelSpec = ModelSpec {
+    name: "identity",
+    about: "memory-less baseline: ridge on the current 12 torques (scaled to [-1, 1])",
+    build,
+};
+
+impl Reservoir for Identity {
+    fn name(&self) -> &str {
+        "identity"
+    }
+    fn input_dim(&self) -> usize {
+        self.input_dim
+    }
+    fn state_dim(&self) -> usize {
+        self.input_dim
+    }
+    fn neurons(&self) -> usize {
+        0
+    }
+    fn fixed_params(&self) -> usize {
+        0
+    }
+    fn encoding(&self) -> Encoding {
+        Encoding::UNIT
+    }
+    fn run(&self, inputs: ArrayView2<f64>) -> Result<Run> {
+        check_inputs(self, inputs)?;
+        Ok(Run { states: inputs.to_owned(), ops: Ops::default() })
+    }
+}

@@ -1,0 +1,85 @@
+//! Reservoirs: the one trait every model implements, and the registry that names them.
+//!
+//! A reservoir maps an encoded input sequence (n × input_dim) to a state sequence
+//! (n × state_dim), starting from a fresh internal state every call. It knows nothing of the
+//! readout (ReservoirPy's separation of `Reservoir` and `Ridge`). Three things stay apart in
+//! every variant: validated hyperparameters (`XParams`), the built model (immutable, `Sync`),
+//! and the dynamic state (created inside `run`).
+//!
+//! Adding a variant: one file here with `XParams` (serde, `deny_unknown_fields`, defaults,
+//! `validate`) and a type implementing [`Reservoir`], plus one line in [`registry::REGISTRY`].
+
+pub mod identity;
+pub mod params;
+pub mod registry;
+
+use ndarray::{Array2, ArrayView2};
+
+use crate::data::encoding::Encoding;
+use crate::error::Result;
+
+pub use params::ParamMap;
+pub use registry::{build, find, ModelSpec, REGISTRY};
+
+/// Work done by one run, for the efficiency table.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Ops {
+    /// Spikes delivered through synapses (spiking models).
+    pub synaptic_events: u64,
+    /// Neuron state updates (spiking models: neurons × steps).
+    pub neuron_updates: u64,
+    /// Multiply-adds (rate models).
+    pub multiply_adds: u64,
+}
+
+impl std::ops::AddAssign for Ops {
+    fn add_assign(&mut self, o: Ops) {
+        self.synaptic_events += o.synaptic_events;
+        self.neuron_updates += o.neuron_updates;
+        self.multiply_adds += o.multiply_adds;
+    }
+}
+
+/// What one run produced and what it cost.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// n × state_dim.
+    pub states: Array2<f64>,
+    /// Work done.
+    pub ops: Ops,
+}
+
+/// A reservoir: fixed (untrained) dynamics from encoded inputs to states.
+pub trait Reservoir: Send + Sync {
+    /// The registry name of the variant (`lsm`, `esn`, `identity`, …).
+    fn name(&self) -> &str;
+    /// Number of input channels it expects (12 for the GRF task).
+    fn input_dim(&self) -> usize;
+    /// Number of state features per sample handed to the readout.
+    fn state_dim(&self) -> usize;
+    /// Neurons or units the model simulates (0 for the non-reservoir baselines).
+    fn neurons(&self) -> usize;
+    /// Fixed (untrained) parameters: weights, delays, synapse parameters…
+    fn fixed_params(&self) -> usize;
+    /// How this model wants its torques scaled.
+    fn encoding(&self) -> Encoding;
+    /// Leading samples whose states are transients and must not train the readout.
+    fn washout(&self) -> usize {
+        0
+    }
+    /// Map an encoded input sequence (n × input_dim) to states (n × state_dim), starting from a
+    /// fresh internal state: same inputs and seed → same states, bit for bit.
+    fn run(&self, inputs: ArrayView2<f64>) -> Result<Run>;
+}
+
+/// Check an input matrix against a reservoir's input dimension.
+pub fn check_inputs(model: &dyn Reservoir, inputs: ArrayView2<f64>) -> Result<()> {
+    if inputs.ncols() != model.input_dim() {
+        return Err(crate::error::Error::param(
+            "inputs",
+            format!("{} columns", inputs.ncols()),
+            &format!("{} columns for model `{}`", model.input_dim(), model.name()),
+        ));
+    }
+    Ok(())
+}
