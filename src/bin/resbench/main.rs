@@ -1,6 +1,7 @@
 //! `resbench`: the command-line front end. Each command is a few lines calling the library.
 
 mod cmd_list;
+mod cmd_replay;
 mod cmd_run;
 mod cmd_synthetic;
 
@@ -18,6 +19,8 @@ struct Cli {
 enum Command {
     /// Run one model on one dataset and print per-leg learning and test metrics.
     Run(cmd_run::Args),
+    /// Re-run a NEST reference directory and compare spikes, V_m/U_m, states, synapses.
+    Replay(cmd_replay::Args),
     /// List the registered models.
     List,
     /// Write the synthetic test dataset (known nonlinear map with memory).
@@ -29,6 +32,7 @@ fn main() {
     let result = match cli.command {
         Command::Run(a) => cmd_run::main(a),
         Command::List => cmd_list::main(),
+        Command::Replay(a) => cmd_replay::main(a),
         Command::Synthetic(a) => cmd_synthetic::main(a),
     };
     if let Err(e) = result {

@@ -1,0 +1,22 @@
+use std::path::PathBuf;
+
+use resbench::snn::replay::Case;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Directory in the NEST reference format (connections.csv, noise_spikes.csv, input.csv,
+    /// spikes.csv, vm_first50ms.csv, states.csv, states_last.csv, connections_final.csv, meta.json).
+    dir: PathBuf,
+}
+
+/// Exit status 0 only if everything matches.
+pub fn main(a: Args) -> resbench::Result<()> {
+    let case = Case::load(&a.dir)?;
+    let rep = case.check()?;
+    println!("replay of {} ({} steps, {} neurons)", a.dir.display(), case.n_steps, case.net.neurons());
+    println!("{rep}");
+    if !rep.all_match() {
+        std::process::exit(2);
+    }
+    Ok(())
+}

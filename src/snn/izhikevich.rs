@@ -1,0 +1,144 @@
+//! The `izhikevich` neuron as NEST 3.10 integrates it (lsm-semantics §1.2), with
+//! `consistent_integration = true` (forward Euler):
+//!
+//! ```text
+//! S     = Σ spike weights in slot m                       (mV jumps; weight × multiplicity)
+//! V'    = V + ( h·(((((0.04·V)·V + 5·V) + 140) − U) + I) + I_e)  +  S )   # NEST's `v += … + S`
+//! U'    = U + (h·a)·(b·V − U)                               # V, U the old values
+//! V'    = max(V', V_min)                                     # no-op with V_min = −DBL_MAX
+//! if V' ≥ V_th:  V' = c;  U' = U' + d;  spike with stamp m+1
+//! I     = current slot m                                     # enters step m+1 (one-step lag)
+//! ```
+//!
+//! The bracketing is NEST's (C++ left-to-right evaluation); Rust evaluates the same expression
+//! tree with the same IEEE operations (no FMA contraction, no reassociation), which is what makes
+//! the results bit-identical. The spike weight is a jump in mV (no synaptic current); there is
+//! no refractoriness and, by default, no floor: very negative V (< ≈ −385 mV) overshoots past
+//! V_th in one Euler step and fires, as in NEST (§1.2 "gotcha").
+
+use crate::error::{Error, Result};
+
+/// Initial U_m convention (§1.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UInit {
+    /// NEST ≥ 3.0: U_m = −13 (hard-coded 0.2·(−65), independent of b).
+    #[default]
+    Nest3,
+    /// NEST ≤ 2.20: U_m = 0.
+    Nest2,
+}
+
+impl UInit {
+    /// The initial U_m in mV.
+    pub fn value(self) -> f64 {
+        match self {
+            UInit::Nest3 => 0.2 * -65.0,
+            UInit::Nest2 => 0.0,
+        }
+    }
+}
+
+/// Neuron parameters. Defaults are the paper's (NEST's except d = 2).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IzhParams {
+    /// Recovery time scale a (1/ms). Default 0.02; range (0, 1].
+    pub a: f64,
+    /// Recovery sensitivity b. Default 0.2; range [−10, 10].
+    pub b: f64,
+    /// Reset potential c (mV). Default −65; range [−200, 30).
+    pub c: f64,
+    /// Reset increment of U, d (mV). Default 2 (the paper; NEST's default is 8); range [−100, 100].
+    pub d: f64,
+    /// Spike threshold V_th (mV). Default 30.
+    pub v_th: f64,
+    /// Constant input current I_e (pA). Default 0.
+    pub i_e: f64,
+    /// Lower bound of V_m (mV). Default −DBL_MAX (no floor).
+    pub v_min: f64,
+    /// Initial V_m (mV). Default −65.
+    pub v_init: f64,
+}
+
+impl Default for IzhParams {
+    fn default() -> Self {
+        IzhParams { a: 0.02, b: 0.2, c: -65.0, d: 2.0, v_th: 30.0, i_e: 0.0, v_min: f64::MIN, v_init: -65.0 }
+    }
+}
+
+impl IzhParams {
+    /// Range checks; errors name the field.
+    pub fn validate(&self) -> Result<()> {
+        use crate::reservoir::params::check;
+        check::in_range("izhikevich.a", self.a, 1e-9, 1.0)?;
+        check::in_range("izhikevich.b", self.b, -10.0, 10.0)?;
+        check::in_range("izhikevich.c", self.c, -200.0, 29.999)?;
+        check::in_range("izhikevich.d", self.d, -100.0, 100.0)?;
+        check::in_range("izhikevich.v_th", self.v_th, -100.0, 100.0)?;
+        check::in_range("izhikevich.i_e", self.i_e, -1e4, 1e4)?;
+        check::in_range("izhikevich.v_init", self.v_init, -200.0, 29.999)?;
+        if self.v_min.is_nan() || self.v_min >= self.v_th {
+            return Err(Error::param("izhikevich.v_min", self.v_min, "a number < v_th (default −DBL_MAX)"));
+        }
+        Ok(())
+    }
+}
+
+/// One Euler step of one neuron. `s`: spike input of this step (mV); `i`: current stored in the
+/// previous step. Returns true on a spike (V and U already reset).
+#[inline(always)]
+pub fn step(p: &IzhParams, h: f64, v: &mut f64, u: &mut f64, i: f64, s: f64) -> bool {
+    let v_old = *v;
+    let u_old = *u;
+    let mut v_new = v_old + (h * (((((0.04 * v_old) * v_old + 5.0 * v_old) + 140.0) - u_old) + i + p.i_e) + s);
+    let mut u_new = u_old + (h * p.a) * (p.b * v_old - u_old);
+    if v_new < p.v_min {
+        v_new = p.v_min;
+    }
+    let spike = v_new >= p.v_th;
+    if spike {
+        v_new = p.c;
+        u_new += p.d;
+    }
+    *v = v_new;
+    *u = u_new;
+    spike
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_steps_match_nest_trace() {
+        // NEST 3.10 V_m/U_m of an unstimulated neuron (fixture vm_first50ms.csv, enc0).
+        let p = IzhParams::default();
+        let (mut v, mut u) = (-65.0, UInit::Nest3.value());
+        step(&p, 0.1, &mut v, &mut u, 0.0, 0.0);
+        assert_eq!((v, u), (-65.3, -13.0));
+        step(&p, 0.1, &mut v, &mut u, 0.0, 0.0);
+        assert_eq!((v, u), (-65.59364, -13.00012));
+        step(&p, 0.1, &mut v, &mut u, 0.0, 0.0);
+        assert_eq!((v, u), (-65.8803455662016, -13.000357216000001));
+    }
+
+    #[test]
+    fn jump_past_threshold_fires_in_the_same_step_and_resets() {
+        let p = IzhParams::default();
+        let (mut v, mut u) = (-65.0, -13.0);
+        assert!(step(&p, 0.1, &mut v, &mut u, 0.0, 200.0));
+        assert_eq!(v, -65.0);
+        assert!((u - (-13.0 + 2.0)).abs() < 1e-3);
+    }
+
+    #[test]
+    fn very_negative_v_overshoots_without_floor() {
+        let p = IzhParams::default();
+        let (mut v, mut u) = (-400.0, -14.0);
+        assert!(step(&p, 0.1, &mut v, &mut u, 0.0, 0.0), "no floor: Euler overshoot fires (§1.2)");
+        let floored = IzhParams { v_min: -100.0, ..p };
+        let (mut v, mut u) = (-400.0, -14.0);
+        assert!(!step(&floored, 0.1, &mut v, &mut u, 0.0, 0.0));
+    }
+}

@@ -1,0 +1,41 @@
+//! A small spiking simulator with NEST 3.10's exact per-step semantics (lsm-semantics §1.1–1.8),
+//! enough for the paper's LSM and its variants.
+//!
+//! Layout, NEST style, one concern per file:
+//!
+//! | file | what | reference |
+//! |---|---|---|
+//! | [`time`] | 0.1 ms grid, integer steps/stamps, delay rounding `floor(d/h + 0.5)` | §1.1 |
+//! | [`ring`] | per-neuron ring buffers (spike weights, currents), slot-major flat `Vec` | §1.1 |
+//! | [`izhikevich`] | the neuron: forward Euler in NEST's operation order | §1.2 |
+//! | [`step_current`] | `step_current_generator` | §1.3 |
+//! | [`static_synapse`] | `static_synapse` | §1.4 |
+//! | [`poisson`] | `poisson_generator`: an independent train per target, with multiplicity | §1.5 |
+//! | [`tsodyks`] | `tsodyks_synapse` (3-state Tsodyks–Uziel–Markram) | §1.6 |
+//! | [`draw`] | parameter draws: NEST-3 redraw normal, uniform, normal | §1.7 |
+//! | [`connect`] | connection rules: fixed in/out-degree, one-to-one, all-to-all | §1.8 |
+//! | [`network`] | the built network: CSR outgoing synapse lists, devices | §1.11 |
+//! | [`sim`] | the step loop and the [`sim::Observer`] hook (recording costs nothing when off) | §1.11 |
+//! | [`liquid_state`] | window-sum and last-spike (eq. 5) readout states | §1.9, §1.11.3 |
+//! | [`replay`] | load and re-run a NEST reference directory, compare everything | §2.3 fixture |
+//!
+//! Per step m (§1.11): devices emit (step currents into current slot m+D, Poisson events into
+//! spike slot m+d), every neuron updates from spike slot m and the current stored in step m−1,
+//! and the spikes of step m (stamp m+1) are delivered at once into slot m+d of their targets.
+//! Delivering at once instead of at the slice boundary is equivalent because every delay is at
+//! least one slice (§1.1); only tsodyks updates of spikes in the *last* slice are withheld, as
+//! NEST never delivers them (it matters only for the final synapse state).
+
+pub mod connect;
+pub mod draw;
+pub mod izhikevich;
+pub mod liquid_state;
+pub mod network;
+pub mod poisson;
+pub mod replay;
+pub mod ring;
+pub mod sim;
+pub mod static_synapse;
+pub mod step_current;
+pub mod time;
+pub mod tsodyks;

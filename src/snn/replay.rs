@@ -1,0 +1,444 @@
+//! Replay of a NEST reference directory (the format of `tests/fixtures/nest-replay-n200/`, see
+//! its README): build the network from `connections.csv`, drive the generators with `input.csv`
+//! on the protocol of `meta.json` (lsm-semantics §1.11), inject `noise_spikes.csv` through each
+//! target's noise connection, run, and compare with NEST's outputs: `spikes.csv` (every index and
+//! stamp), `vm_first50ms.csv` (V_m/U_m bit for bit), `states.csv` / `states_last.csv` (within
+//! [`STATE_TOL`]) and `connections_final.csv` (tsodyks u, x, y bit for bit).
+//!
+//! Neuron indices follow the fixture: enc0… first, then E0…, then I0…; generator c is `gen{c}`.
+
+use std::collections::HashMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use super::izhikevich::{IzhParams, UInit};
+use super::liquid_state::LiquidState;
+use super::network::{CurrentConn, ExtConn, Network, NetworkBuilder};
+use super::poisson::Replayed;
+use super::sim::{simulate, Observer};
+use super::static_synapse::Static;
+use super::step_current::StepCurrent;
+use super::time::{delay_steps, ms_to_steps};
+use super::tsodyks::Tsodyks;
+use crate::error::{Error, Result};
+
+/// Tolerance on states (NEST's were summed by numpy, pairwise).
+pub const STATE_TOL: f64 = 1e-12;
+
+/// Population index of a label (`enc3`, `E0`, `I2`, `gen4`, `noise7`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Label {
+    Gen(u32),
+    Enc(u32),
+    E(u32),
+    I(u32),
+    Noise(u32),
+}
+
+fn parse_label(s: &str, file: &Path, row: usize) -> Result<Label> {
+    let num = |p: &str| s[p.len()..].parse::<u32>().ok();
+    let l = if s.starts_with("gen") { num("gen").map(Label::Gen) }
+        else if s.starts_with("enc") { num("enc").map(Label::Enc) }
+        else if s.starts_with("noise") { num("noise").map(Label::Noise) }
+        else if s.starts_with('E') { num("E").map(Label::E) }
+        else if s.starts_with('I') { num("I").map(Label::I) }
+        else { None };
+    l.ok_or_else(|| cell(file, row, "pre/post", format!("unknown label `{s}`")))
+}
+
+fn cell(file: &Path, row: usize, column: &str, msg: String) -> Error {
+    Error::Cell { file: file.to_path_buf(), row, column: column.to_string(), msg }
+}
+
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::io(path, e))
+}
+
+/// Rows of a CSV (optionally skipping a header), split at commas.
+fn rows(path: &Path, header: bool) -> Result<Vec<(usize, Vec<String>)>> {
+    let text = read(path)?;
+    Ok(text
+        .lines()
+        .enumerate()
+        .skip(header as usize)
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(i, l)| (i + 1, l.split(',').map(|c| c.trim().to_string()).collect()))
+        .collect())
+}
+
+fn num<T: std::str::FromStr>(file: &Path, row: usize, col: &str, v: &str) -> Result<T> {
+    v.parse::<T>().map_err(|_| cell(file, row, col, format!("`{v}` is not a number")))
+}
+
+fn matrix(path: &Path) -> Result<Vec<Vec<f64>>> {
+    rows(path, false)?
+        .into_iter()
+        .map(|(r, c)| c.iter().map(|v| num::<f64>(path, r, "value", v)).collect())
+        .collect()
+}
+
+/// A loaded reference directory.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// The directory.
+    pub dir: PathBuf,
+    /// The network.
+    pub net: Network,
+    /// Generators driven by the input.
+    pub gens: Vec<StepCurrent>,
+    /// Recorded noise events per external connection.
+    pub noise: Vec<Vec<(u64, u32)>>,
+    /// Steps to simulate.
+    pub n_steps: u64,
+    /// Readout neurons (state columns).
+    pub readout: Vec<usize>,
+    /// Readout stamps: first, interval, count; window (steps); τ (ms).
+    pub first_readout: u64,
+    /// Steps between readouts.
+    pub interval: u64,
+    /// Number of patterns.
+    pub n_patterns: usize,
+    /// Window (steps).
+    pub window: u64,
+    /// τ (ms).
+    pub tau: f64,
+    n_enc: usize,
+    n_exc: usize,
+}
+
+fn meta_f64(meta: &serde_json::Value, path: &[&str], file: &Path) -> Result<f64> {
+    let mut v = meta;
+    for p in path {
+        v = &v[*p];
+    }
+    v.as_f64().ok_or_else(|| Error::data(file, format!("missing number `{}`", path.join("."))))
+}
+
+impl Case {
+    /// Load a directory in the fixture's format.
+    pub fn load(dir: &Path) -> Result<Case> {
+        let mpath = dir.join("meta.json");
+        let meta: serde_json::Value = serde_json::from_str(&read(&mpath)?)
+            .map_err(|e| Error::data(&mpath, format!("not JSON: {e}")))?;
+        let f = |p: &[&str]| meta_f64(&meta, p, &mpath);
+        let izh = IzhParams { a: f(&["izhikevich", "a"])?, b: f(&["izhikevich", "b"])?, c: f(&["izhikevich", "c"])?, d: f(&["izhikevich", "d"])?, ..IzhParams::default() };
+        let u_init = match meta["args"]["u_init"].as_str().unwrap_or("nest3") {
+            "nest2" => UInit::Nest2,
+            _ => UInit::Nest3,
+        };
+        let n_patterns = f(&["n_patterns"])? as usize;
+        let n_steps = f(&["n_steps"])? as u64;
+        let t0 = f(&["t0_ms"])?;
+        let interval_ms = f(&["args", "stim_interval"])?;
+        let length_ms = f(&["args", "stim_length"])?;
+        let delay_ms = f(&["args", "readout_delay"])?;
+        let tau = f(&["args", "tau"])?;
+        let window_ms = f(&["readout_window_ms"])?;
+        let hold = meta["args"]["gap"].as_str() == Some("hold");
+
+        // connections
+        let cpath = dir.join("connections.csv");
+        let conns = rows(&cpath, true)?;
+        let (mut n_enc, mut n_exc, mut n_inh, mut n_gen) = (0usize, 0usize, 0usize, 0usize);
+        let mut parsed = Vec::with_capacity(conns.len());
+        for (r, c) in &conns {
+            if c.len() < 5 {
+                return Err(cell(&cpath, *r, "row", "fewer than 5 columns".into()));
+            }
+            let pre = parse_label(&c[0], &cpath, *r)?;
+            let post = parse_label(&c[1], &cpath, *r)?;
+            for l in [pre, post] {
+                match l {
+                    Label::Enc(i) => n_enc = n_enc.max(i as usize + 1),
+                    Label::E(i) => n_exc = n_exc.max(i as usize + 1),
+                    Label::I(i) => n_inh = n_inh.max(i as usize + 1),
+                    Label::Gen(i) => n_gen = n_gen.max(i as usize + 1),
+                    Label::Noise(_) => {}
+                }
+            }
+            parsed.push((*r, pre, post, c.clone()));
+        }
+        let idx = |l: Label| -> Option<u32> {
+            match l {
+                Label::Enc(i) => Some(i),
+                Label::E(i) => Some(n_enc as u32 + i),
+                Label::I(i) => Some((n_enc + n_exc) as u32 + i),
+                _ => None,
+            }
+        };
+        let mut b = NetworkBuilder::new(n_enc + n_exc + n_inh, izh, u_init);
+        for _ in 0..n_gen {
+            b.add_generator();
+        }
+        let mut ext_of_target: HashMap<u32, usize> = HashMap::new();
+        for (r, pre, post, c) in &parsed {
+            let w: f64 = num(&cpath, *r, "weight", &c[2 + 1])?;
+            let d = delay_steps(num(&cpath, *r, "delay_ms", &c[4])?);
+            if d < 1 {
+                return Err(cell(&cpath, *r, "delay_ms", "delay below one step".into()));
+            }
+            let d = d as u32;
+            let target = idx(*post).ok_or_else(|| cell(&cpath, *r, "post", "target must be a neuron".into()))?;
+            match (pre, c[2].as_str()) {
+                (Label::Gen(g), _) => b.add_current(CurrentConn { gen: *g, target, delay: d, w })?,
+                (Label::Noise(_), _) => {
+                    let k = b.add_external(ExtConn { target, delay: d, w })?;
+                    ext_of_target.insert(target, k);
+                }
+                (p, "static_synapse") => b.add_static(idx(*p).unwrap_or(0), Static { target, delay: d, w })?,
+                (p, "tsodyks_synapse") => {
+                    let g = |i: usize, n: &str| num::<f64>(&cpath, *r, n, c.get(i).map(String::as_str).unwrap_or(""));
+                    let s = Tsodyks {
+                        target, delay: d, w,
+                        big_u: g(5, "U")?, u: g(6, "u")?, x: g(7, "x")?, y: g(8, "y")?,
+                        tau_psc: g(9, "tau_psc")?, tau_fac: g(10, "tau_fac")?, tau_rec: g(11, "tau_rec")?,
+                        t_last: 0.0,
+                    };
+                    b.add_tsodyks(idx(*p).unwrap_or(0), s)?;
+                }
+                (_, m) => return Err(cell(&cpath, *r, "synapse_model", format!("unsupported model `{m}`"))),
+            }
+        }
+        let net = b.build();
+
+        // input → generators
+        let ipath = dir.join("input.csv");
+        let input = matrix(&ipath)?;
+        if input.len() != n_patterns || input.iter().any(|r| r.len() != n_gen) {
+            return Err(Error::data(&ipath, format!("expected {n_patterns} rows × {n_gen} columns")));
+        }
+        let gens = protocol_generators(&input, n_gen, t0, interval_ms, length_ms, hold)?;
+
+        // noise
+        let npath = dir.join("noise_spikes.csv");
+        let mut noise = vec![Vec::new(); net.external().len()];
+        for (r, c) in rows(&npath, true)? {
+            let t = parse_label(&c[0], &npath, r)?;
+            let t = idx(t).ok_or_else(|| cell(&npath, r, "target", "not a neuron".into()))?;
+            let k = *ext_of_target.get(&t).ok_or_else(|| cell(&npath, r, "target", "no noise connection".into()))?;
+            let stamp: u64 = num(&npath, r, "stamp_step", &c[1])?;
+            let mult: u32 = num(&npath, r, "multiplicity", c.get(3).map(String::as_str).unwrap_or("1"))?;
+            if stamp == 0 {
+                return Err(cell(&npath, r, "stamp_step", "stamps start at 1".into()));
+            }
+            noise[k].push((stamp - 1, mult));
+        }
+        for n in &mut noise {
+            n.sort_unstable();
+        }
+        let first_readout = ms_to_steps(t0 + length_ms + delay_ms) as u64;
+        let interval = ms_to_steps(interval_ms) as u64;
+        let window = ms_to_steps(window_ms) as u64;
+        let readout = (n_enc..n_enc + n_exc).collect();
+        Ok(Case { dir: dir.to_path_buf(), net, gens, noise, n_steps, readout, first_readout, interval, n_patterns, window, tau, n_enc, n_exc })
+    }
+
+    /// Run the case and compare with the NEST outputs in its directory.
+    pub fn check(&self) -> Result<Report> {
+        let n = self.net.neurons();
+        let mut rec = Rec { spikes: Vec::new(), vm_until: 0, vm: Vec::new(), n };
+        let vpath = self.dir.join("vm_first50ms.csv");
+        let mut vm_expected = Vec::new();
+        for (r, c) in rows(&vpath, true)? {
+            let i: usize = num(&vpath, r, "index", &c[0])?;
+            let t: f64 = num(&vpath, r, "time_ms", &c[1])?;
+            let step = ms_to_steps(t) - 1;
+            if i >= n || step < 0 {
+                return Err(cell(&vpath, r, "index", "neuron or time out of range".into()));
+            }
+            vm_expected.push((i, step as u64, num::<f64>(&vpath, r, "V_m", &c[2])?, num::<f64>(&vpath, r, "U_m", &c[3])?));
+        }
+        rec.vm_until = vm_expected.iter().map(|e| e.1 + 1).max().unwrap_or(0);
+        let mut state = LiquidState::new(&self.readout, n, self.first_readout, self.interval, self.n_patterns, self.window, self.tau);
+        let mut trains = Replayed::new(self.noise.clone());
+        let mut obs = (rec, state);
+        let out = simulate(&self.net, self.n_steps, &self.gens, &mut trains, &mut obs)?;
+        (rec, state) = obs;
+
+        let mut rep = Report::default();
+        // spikes
+        let spath = self.dir.join("spikes.csv");
+        let mut expected: Vec<(u64, usize)> = Vec::new();
+        for (r, c) in rows(&spath, true)? {
+            expected.push((num(&spath, r, "step", &c[1])?, num(&spath, r, "index", &c[0])?));
+        }
+        expected.sort_unstable();
+        let mut got = rec.spikes.clone();
+        got.sort_unstable();
+        rep.spikes_expected = expected.len();
+        rep.spikes_got = got.len();
+        rep.spikes_matched = count_common(&expected, &got);
+        if let Some(first) = expected.iter().zip(&got).find(|(a, b)| a != b) {
+            rep.first_spike_mismatch = Some((first.0 .1, first.0 .0, first.1 .1, first.1 .0));
+        }
+        // V_m / U_m
+        let vm: HashMap<(usize, u64), (f64, f64)> = rec.vm.iter().map(|&(i, s, v, u)| ((i, s), (v, u))).collect();
+        rep.vm_samples = vm_expected.len();
+        for (i, s, v, u) in &vm_expected {
+            if vm.get(&(*i, *s)).is_some_and(|(gv, gu)| gv.to_bits() == v.to_bits() && gu.to_bits() == u.to_bits()) {
+                rep.vm_matched += 1;
+            }
+        }
+        // states
+        for (file, ours) in [("states.csv", &state.window_sum), ("states_last.csv", &state.last_spike)] {
+            let p = self.dir.join(file);
+            if !p.exists() {
+                continue;
+            }
+            let m = matrix(&p)?;
+            let cols = self.readout.len();
+            for (k, row) in m.iter().enumerate() {
+                for (j, &e) in row.iter().enumerate() {
+                    rep.states += 1;
+                    let g = if k < self.n_patterns && j < cols { ours[k * cols + j] } else { f64::NAN };
+                    let err = (g - e).abs();
+                    rep.max_state_err = rep.max_state_err.max(if err.is_nan() { f64::INFINITY } else { err });
+                    if err <= STATE_TOL {
+                        rep.states_matched += 1;
+                    }
+                }
+            }
+        }
+        // final synapse states
+        let fpath = self.dir.join("connections_final.csv");
+        let fin = self.net.tsodyks_in_insertion_order(&out.tsodyks);
+        let mut t = 0usize;
+        for (r, c) in rows(&fpath, true)? {
+            if c.get(2).map(String::as_str) != Some("tsodyks_synapse") {
+                continue;
+            }
+            rep.synapses += 1;
+            let g = |i: usize, n: &str| num::<f64>(&fpath, r, n, c.get(i).map(String::as_str).unwrap_or(""));
+            let (u, x, y) = (g(6, "u")?, g(7, "x")?, g(8, "y")?);
+            if let Some(s) = fin.get(t) {
+                if s.u.to_bits() == u.to_bits() && s.x.to_bits() == x.to_bits() && s.y.to_bits() == y.to_bits() {
+                    rep.synapses_matched += 1;
+                }
+            }
+            t += 1;
+        }
+        rep.n_enc = self.n_enc;
+        rep.n_exc = self.n_exc;
+        Ok(rep)
+    }
+}
+
+/// The generators of the §1.11 protocol: pattern k switches generator c to X[k][c] at
+/// t0 + k·interval and (gap "zero") to 0 at t0 + k·interval + length.
+pub fn protocol_generators(x: &[Vec<f64>], n_gen: usize, t0: f64, interval: f64, length: f64, hold: bool) -> Result<Vec<StepCurrent>> {
+    let on = ms_to_steps(t0);
+    let iv = ms_to_steps(interval);
+    let len = ms_to_steps(length);
+    if on < 1 || iv < 1 || len < 1 || len > iv {
+        return Err(Error::param("protocol", format!("t0 {t0}, interval {interval}, length {length}"), "t0 ≥ 0.1 ms, 0 < length ≤ interval"));
+    }
+    let zero_gap = !hold && len < iv;
+    (0..n_gen)
+        .map(|c| {
+            let mut s = Vec::with_capacity(2 * x.len());
+            let mut v = Vec::with_capacity(2 * x.len());
+            for (k, row) in x.iter().enumerate() {
+                let o = (on + iv * k as i64) as u64;
+                s.push(o);
+                v.push(row[c]);
+                if zero_gap {
+                    s.push(o + len as u64);
+                    v.push(0.0);
+                }
+            }
+            StepCurrent::from_stamps(s, v)
+        })
+        .collect()
+}
+
+fn count_common<T: Ord>(a: &[T], b: &[T]) -> usize {
+    let (mut i, mut j, mut n) = (0, 0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].cmp(&b[j]) {
+            std::cmp::Ordering::Less => i += 1,
+            std::cmp::Ordering::Greater => j += 1,
+            std::cmp::Ordering::Equal => {
+                n += 1;
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    n
+}
+
+struct Rec {
+    spikes: Vec<(u64, usize)>,
+    vm_until: u64,
+    vm: Vec<(usize, u64, f64, f64)>,
+    n: usize,
+}
+
+impl Observer for Rec {
+    const WANTS_STEP: bool = true;
+    fn spike(&mut self, neuron: usize, stamp: u64) {
+        self.spikes.push((stamp, neuron));
+    }
+    fn step_end(&mut self, m: u64, v: &[f64], u: &[f64]) {
+        if m < self.vm_until {
+            for i in 0..self.n {
+                self.vm.push((i, m, v[i], u[i]));
+            }
+        }
+    }
+}
+
+/// What matched.
+#[derive(Debug, Clone, Default)]
+pub struct Report {
+    /// Spikes in `spikes.csv`.
+    pub spikes_expected: usize,
+    /// Spikes of our run.
+    pub spikes_got: usize,
+    /// (index, stamp) pairs in both.
+    pub spikes_matched: usize,
+    /// First differing spike in time order: (NEST index, stamp, our index, stamp).
+    pub first_spike_mismatch: Option<(usize, u64, usize, u64)>,
+    /// V_m/U_m samples in `vm_first50ms.csv`.
+    pub vm_samples: usize,
+    /// Samples bit-equal in both V_m and U_m.
+    pub vm_matched: usize,
+    /// State entries in `states.csv` + `states_last.csv`.
+    pub states: usize,
+    /// Entries within [`STATE_TOL`].
+    pub states_matched: usize,
+    /// Largest state difference.
+    pub max_state_err: f64,
+    /// Tsodyks synapses in `connections_final.csv`.
+    pub synapses: usize,
+    /// Synapses whose u, x, y are bit-equal.
+    pub synapses_matched: usize,
+    n_enc: usize,
+    n_exc: usize,
+}
+
+impl Report {
+    /// Everything matched.
+    pub fn all_match(&self) -> bool {
+        self.spikes_matched == self.spikes_expected
+            && self.spikes_got == self.spikes_expected
+            && self.vm_matched == self.vm_samples
+            && self.states_matched == self.states
+            && self.synapses_matched == self.synapses
+    }
+}
+
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "spikes:          {} of {} match (NEST {}, ours {})", self.spikes_matched, self.spikes_expected, self.spikes_expected, self.spikes_got)?;
+        if let Some((i, s, j, t)) = self.first_spike_mismatch {
+            writeln!(f, "  first difference: NEST neuron {i} at step {s}, ours neuron {j} at step {t} (enc 0..{}, E from {})", self.n_enc, self.n_enc, )?;
+        }
+        writeln!(f, "V_m/U_m samples: {} of {} bit-equal", self.vm_matched, self.vm_samples)?;
+        writeln!(f, "states:          {} of {} within {:e} (max |diff| {:.3e}; window-sum and last-spike)", self.states_matched, self.states, STATE_TOL, self.max_state_err)?;
+        writeln!(f, "final synapses:  {} of {} tsodyks (u, x, y) bit-equal", self.synapses_matched, self.synapses)?;
+        write!(f, "{}", if self.all_match() { "ALL MATCH" } else { "MISMATCH" })?;
+        let _ = self.n_exc;
+        Ok(())
+    }
+}

@@ -1,0 +1,216 @@
+//! The step loop (lsm-semantics §1.11 "Per step m") and the [`Observer`] hook.
+//!
+//! Per step m:
+//! 1. every step current generator emits amp(m); connection (w, D) adds w·amp(m) into current
+//!    slot m + D of its target (§1.3);
+//! 2. every external train event emitted in step m (multiplicity n) adds w·n into spike slot
+//!    m + d of its target (§1.5);
+//! 3. every neuron applies the §1.2 update with spike slot m and the current stored in step m−1,
+//!    then stores current slot m;
+//! 4. each neuron that fired (stamp m+1), in index order, delivers through its static synapses
+//!    (w into slot m + d) and its tsodyks synapses (§1.6 update at t = stamp time, w·Δy into slot
+//!    m + d). Spikes of the last slice (the last `min_delay` steps) are not delivered: NEST
+//!    delivers at slice boundaries, so those never reach their synapses (§1.1); their deliveries
+//!    would land after the end anyway, so only the final tsodyks state notices.
+//!
+//! All buffers are allocated before the loop; the loop itself allocates nothing (the external
+//! event queue is a binary heap with one entry per train, pre-sized). Observers are a generic
+//! parameter, so `()` (no recording) compiles to nothing.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::izhikevich;
+use super::network::Network;
+use super::poisson::Trains;
+use super::ring::Ring;
+use super::step_current::{Cursor, StepCurrent};
+use super::time::{stamp_ms, H};
+use super::tsodyks::Tsodyks;
+use crate::error::{Error, Result};
+
+/// Receives what happens during a run. Every method has an empty default.
+pub trait Observer {
+    /// Whether [`Observer::step_end`] must be called (checked at compile time).
+    const WANTS_STEP: bool = false;
+    /// Neuron `neuron` fired with stamp `stamp` (emitted in step stamp − 1).
+    #[inline(always)]
+    fn spike(&mut self, _neuron: usize, _stamp: u64) {}
+    /// End of step m: V_m and U_m of every neuron after the update of step m (time (m+1)·h).
+    #[inline(always)]
+    fn step_end(&mut self, _m: u64, _v: &[f64], _u: &[f64]) {}
+}
+
+impl Observer for () {}
+
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    const WANTS_STEP: bool = A::WANTS_STEP || B::WANTS_STEP;
+    #[inline(always)]
+    fn spike(&mut self, n: usize, s: u64) {
+        self.0.spike(n, s);
+        self.1.spike(n, s);
+    }
+    #[inline(always)]
+    fn step_end(&mut self, m: u64, v: &[f64], u: &[f64]) {
+        if A::WANTS_STEP {
+            self.0.step_end(m, v, u);
+        }
+        if B::WANTS_STEP {
+            self.1.step_end(m, v, u);
+        }
+    }
+}
+
+/// Records every spike stamp per neuron (allocates as spikes come; use only when recording).
+#[derive(Debug, Clone, Default)]
+pub struct SpikeRecorder {
+    /// Stamps per neuron.
+    pub stamps: Vec<Vec<u64>>,
+}
+
+impl SpikeRecorder {
+    /// For `n` neurons.
+    pub fn new(n: usize) -> Self {
+        SpikeRecorder { stamps: vec![Vec::new(); n] }
+    }
+}
+
+impl Observer for SpikeRecorder {
+    fn spike(&mut self, neuron: usize, stamp: u64) {
+        self.stamps[neuron].push(stamp);
+    }
+}
+
+/// Counts of one run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Steps simulated.
+    pub steps: u64,
+    /// Spikes emitted by neurons.
+    pub spikes: u64,
+    /// Spike events delivered into ring buffers (recurrent, input and external).
+    pub spike_events: u64,
+    /// Current events (generator → neuron, one per connection and step).
+    pub current_events: u64,
+    /// Neuron updates (neurons × steps).
+    pub neuron_updates: u64,
+}
+
+/// What a run leaves behind.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// Counts.
+    pub stats: Stats,
+    /// Tsodyks synapse states at the end, in CSR order (see
+    /// [`Network::tsodyks_in_insertion_order`]).
+    pub tsodyks: Vec<Tsodyks>,
+}
+
+/// Simulate `n_steps` steps from the initial state. `gens` has one entry per generator.
+pub fn simulate<T: Trains, O: Observer>(
+    net: &Network,
+    n_steps: u64,
+    gens: &[StepCurrent],
+    trains: &mut T,
+    obs: &mut O,
+) -> Result<Outcome> {
+    if gens.len() != net.n_gens {
+        return Err(Error::param("generators", gens.len(), &format!("{} step current generators", net.n_gens)));
+    }
+    let n = net.n;
+    let p = net.izh;
+    let mut v = vec![p.v_init; n];
+    let mut u = vec![net.u_init.value(); n];
+    let mut cur = vec![0.0f64; n];
+    let max_cur_delay = net.currents.iter().map(|c| c.delay as u64).max().unwrap_or(1);
+    let mut spike_ring = Ring::new(n, net.max_delay);
+    let mut cur_ring = Ring::new(n, max_cur_delay);
+    let mut tso = net.tsodyks.clone();
+    let mut cursors: Vec<Cursor<'_>> = gens.iter().map(|g| g.cursor()).collect();
+    let mut amps = vec![0.0f64; gens.len()];
+    let mut fired: Vec<u32> = Vec::with_capacity(n);
+    let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::with_capacity(net.ext.len() + 1);
+    let mut mult = vec![0u32; net.ext.len()];
+    for k in 0..net.ext.len() {
+        if let Some((s, m)) = trains.next_event(k) {
+            mult[k] = m;
+            heap.push(Reverse((s, k as u32)));
+        }
+    }
+    let last_slice = ((n_steps.max(1) - 1) / net.min_delay) * net.min_delay;
+    let mut st = Stats { steps: n_steps, ..Stats::default() };
+
+    for m in 0..n_steps {
+        // 1. step current generators (§1.3)
+        if !net.currents.is_empty() {
+            for (a, c) in amps.iter_mut().zip(cursors.iter_mut()) {
+                *a = c.amplitude(m);
+            }
+            for c in &net.currents {
+                cur_ring.add(m + c.delay as u64, c.target as usize, c.w * amps[c.gen as usize]);
+            }
+        }
+        // 2. external trains (§1.5)
+        while let Some(&Reverse((s, k))) = heap.peek() {
+            if s != m {
+                break;
+            }
+            heap.pop();
+            let k = k as usize;
+            let e = net.ext[k];
+            spike_ring.add(m + e.delay as u64, e.target as usize, e.w * mult[k] as f64);
+            st.spike_events += 1;
+            if let Some((s2, m2)) = trains.next_event(k) {
+                if s2 <= m {
+                    return Err(Error::param("external train", s2, "strictly increasing emission steps"));
+                }
+                mult[k] = m2;
+                heap.push(Reverse((s2, k as u32)));
+            }
+        }
+        // 3. neurons (§1.2)
+        {
+            let srow = spike_ring.row_mut(m);
+            let crow = cur_ring.row_mut(m);
+            for i in 0..n {
+                let s = srow[i];
+                srow[i] = 0.0;
+                if izhikevich::step(&p, H, &mut v[i], &mut u[i], cur[i], s) {
+                    fired.push(i as u32);
+                }
+                cur[i] = crow[i];
+                crow[i] = 0.0;
+            }
+        }
+        // 4. deliveries (§1.4, §1.6)
+        if !fired.is_empty() {
+            let stamp = m + 1;
+            let deliver = m < last_slice;
+            let t = stamp_ms(stamp);
+            for &j in &fired {
+                let j = j as usize;
+                obs.spike(j, stamp);
+                if !deliver {
+                    continue;
+                }
+                for s in net.static_out(j) {
+                    spike_ring.add(m + s.delay as u64, s.target as usize, s.w);
+                }
+                let r = net.tsodyks_range(j);
+                st.spike_events += (net.static_out(j).len() + r.len()) as u64;
+                for syn in &mut tso[r] {
+                    let w = syn.on_spike(t);
+                    spike_ring.add(m + syn.delay as u64, syn.target as usize, w);
+                }
+            }
+            st.spikes += fired.len() as u64;
+            fired.clear();
+        }
+        if O::WANTS_STEP {
+            obs.step_end(m, &v, &u);
+        }
+    }
+    st.current_events = net.currents.len() as u64 * n_steps;
+    st.neuron_updates = n as u64 * n_steps;
+    Ok(Outcome { stats: st, tsodyks: tso })
+}
