@@ -10,6 +10,7 @@
 //! `validate`) and a type implementing [`Reservoir`], plus one line in [`registry::REGISTRY`].
 
 pub mod identity;
+pub mod lsm;
 pub mod params;
 pub mod registry;
 

@@ -135,10 +135,14 @@ mod tests {
     #[test]
     fn very_negative_v_overshoots_without_floor() {
         let p = IzhParams::default();
-        let (mut v, mut u) = (-400.0, -14.0);
-        assert!(step(&p, 0.1, &mut v, &mut u, 0.0, 0.0), "no floor: Euler overshoot fires (§1.2)");
+        let (mut v, mut u) = (-65.0, -13.0);
+        assert!(!step(&p, 0.1, &mut v, &mut u, 0.0, -400.0));
+        assert!(v < -450.0, "no floor: the jump is taken in full");
+        assert!(step(&p, 0.1, &mut v, &mut u, 0.0, 0.0), "Euler overshoot fires (§1.2)");
         let floored = IzhParams { v_min: -100.0, ..p };
-        let (mut v, mut u) = (-400.0, -14.0);
+        let (mut v, mut u) = (-65.0, -13.0);
+        assert!(!step(&floored, 0.1, &mut v, &mut u, 0.0, -400.0));
+        assert_eq!(v, -100.0);
         assert!(!step(&floored, 0.1, &mut v, &mut u, 0.0, 0.0));
     }
 }

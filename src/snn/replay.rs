@@ -207,7 +207,10 @@ impl Case {
         if input.len() != n_patterns || input.iter().any(|r| r.len() != n_gen) {
             return Err(Error::data(&ipath, format!("expected {n_patterns} rows × {n_gen} columns")));
         }
-        let gens = protocol_generators(&input, n_gen, t0, interval_ms, length_ms, hold)?;
+        let flat: Vec<f64> = input.iter().flatten().copied().collect();
+        let x = ndarray::ArrayView2::from_shape((n_patterns, n_gen), &flat)
+            .map_err(|e| Error::data(&ipath, e.to_string()))?;
+        let gens = protocol_generators(x, n_gen, t0, interval_ms, length_ms, hold)?;
 
         // noise
         let npath = dir.join("noise_spikes.csv");
@@ -325,11 +328,11 @@ impl Case {
 
 /// The generators of the §1.11 protocol: pattern k switches generator c to X[k][c] at
 /// t0 + k·interval and (gap "zero") to 0 at t0 + k·interval + length.
-pub fn protocol_generators(x: &[Vec<f64>], n_gen: usize, t0: f64, interval: f64, length: f64, hold: bool) -> Result<Vec<StepCurrent>> {
+pub fn protocol_generators(x: ndarray::ArrayView2<f64>, n_gen: usize, t0: f64, interval: f64, length: f64, hold: bool) -> Result<Vec<StepCurrent>> {
     let on = ms_to_steps(t0);
     let iv = ms_to_steps(interval);
     let len = ms_to_steps(length);
-    if on < 1 || iv < 1 || len < 1 || len > iv {
+    if on < 1 || iv < 1 || len < 1 || len > iv || x.ncols() < n_gen {
         return Err(Error::param("protocol", format!("t0 {t0}, interval {interval}, length {length}"), "t0 ≥ 0.1 ms, 0 < length ≤ interval"));
     }
     let zero_gap = !hold && len < iv;
@@ -337,7 +340,7 @@ pub fn protocol_generators(x: &[Vec<f64>], n_gen: usize, t0: f64, interval: f64,
         .map(|c| {
             let mut s = Vec::with_capacity(2 * x.len());
             let mut v = Vec::with_capacity(2 * x.len());
-            for (k, row) in x.iter().enumerate() {
+            for (k, row) in x.rows().into_iter().enumerate() {
                 let o = (on + iv * k as i64) as u64;
                 s.push(o);
                 v.push(row[c]);

@@ -61,6 +61,18 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
     }
 }
 
+impl<O: Observer> Observer for &mut O {
+    const WANTS_STEP: bool = O::WANTS_STEP;
+    #[inline(always)]
+    fn spike(&mut self, n: usize, s: u64) {
+        (**self).spike(n, s)
+    }
+    #[inline(always)]
+    fn step_end(&mut self, m: u64, v: &[f64], u: &[f64]) {
+        (**self).step_end(m, v, u)
+    }
+}
+
 /// Records every spike stamp per neuron (allocates as spikes come; use only when recording).
 #[derive(Debug, Clone, Default)]
 pub struct SpikeRecorder {

@@ -37,7 +37,8 @@ mod tests {
         assert_eq!(delay_steps(15.100000000000001), 151);
         assert_eq!(delay_steps(0.25), 3); // 2.5 rounds up
         assert_eq!(delay_steps(0.24), 2);
-        assert_eq!(stamp_ms(151), 15.100000000000001);
+        assert_eq!(stamp_ms(151), 15.1); // 0.001·15100
+        assert_eq!(151.0 * H, 15.100000000000001); // how GetConnections prints d·h
         assert_eq!(stamp_ms(10), 1.0);
     }
 }
