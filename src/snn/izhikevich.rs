@@ -106,6 +106,21 @@ pub fn step(p: &IzhParams, h: f64, v: &mut f64, u: &mut f64, i: f64, s: f64) -> 
     spike
 }
 
+/// [`step`] written with selects instead of branches (same operations, same bits), so the
+/// neuron loop can be vectorised.
+#[inline(always)]
+pub fn step_select(p: &IzhParams, h: f64, v: &mut f64, u: &mut f64, i: f64, s: f64) -> bool {
+    let v_old = *v;
+    let u_old = *u;
+    let v_new = v_old + (h * (((((0.04 * v_old) * v_old + 5.0 * v_old) + 140.0) - u_old) + i + p.i_e) + s);
+    let u_new = u_old + (h * p.a) * (p.b * v_old - u_old);
+    let v_new = if v_new < p.v_min { p.v_min } else { v_new };
+    let spike = v_new >= p.v_th;
+    *v = if spike { p.c } else { v_new };
+    *u = if spike { u_new + p.d } else { u_new };
+    spike
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -141,6 +141,7 @@ pub fn simulate<T: Trains, O: Observer>(
     let mut cursors: Vec<Cursor<'_>> = gens.iter().map(|g| g.cursor()).collect();
     let mut amps = vec![0.0f64; gens.len()];
     let mut fired: Vec<u32> = Vec::with_capacity(n);
+    let mut spk = vec![false; n];
     let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::with_capacity(net.ext.len() + 1);
     let mut mult = vec![0u32; net.ext.len()];
     for k in 0..net.ext.len() {
@@ -184,14 +185,23 @@ pub fn simulate<T: Trains, O: Observer>(
         {
             let srow = spike_ring.row_mut(m);
             let crow = cur_ring.row_mut(m);
+            // Branch-free pass (vectorisable; same IEEE operations as izhikevich::step), then a
+            // scan for the (rare) spikes.
+            let mut any = false;
             for i in 0..n {
-                let s = srow[i];
+                let fired_i = izhikevich::step_select(&p, H, &mut v[i], &mut u[i], cur[i], srow[i]);
+                spk[i] = fired_i;
+                any |= fired_i;
                 srow[i] = 0.0;
-                if izhikevich::step(&p, H, &mut v[i], &mut u[i], cur[i], s) {
-                    fired.push(i as u32);
-                }
                 cur[i] = crow[i];
                 crow[i] = 0.0;
+            }
+            if any {
+                for (i, &f) in spk.iter().enumerate() {
+                    if f {
+                        fired.push(i as u32);
+                    }
+                }
             }
         }
         // 4. deliveries (§1.4, §1.6)

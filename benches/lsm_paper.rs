@@ -1,0 +1,39 @@
+//! The paper's LSM over 5000 patterns (300 s biological, 3,000,010 steps; NEST 3.10 ≈ 6.2 s
+//! CPU, goal ≤ 0.15 s), and larger liquids (1,000 and 10,000 neurons, fewer patterns) for the
+//! per-step cost. Run: `OPENBLAS_NUM_THREADS=1 cargo bench --bench lsm_paper -- --noplot`.
+
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use ndarray::Array2;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use resbench::reservoir::lsm::{Lsm, LsmParams};
+use resbench::reservoir::Reservoir;
+
+fn inputs(n: usize) -> Array2<f64> {
+    let mut r = ChaCha8Rng::seed_from_u64(5);
+    Array2::from_shape_fn((n, 12), |_| r.random_range(0.0..50.0))
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("lsm_paper");
+    g.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
+    let cases = [(14usize, 4usize, 5000usize), (800, 200, 200), (8000, 2000, 20)];
+    for (ne, ni, n) in cases {
+        let p = LsmParams { n_exc: ne, n_inh: ni, ..LsmParams::default() };
+        let m = Lsm::new(p, 1).unwrap();
+        let x = inputs(n);
+        let r = m.run(x.view()).unwrap();
+        let steps = r.ops.neuron_updates / m.neurons() as u64;
+        eprintln!(
+            "{}+{} liquid, {} patterns: {} steps, {} neurons, {} synaptic events ({:.2} per step)",
+            ne, ni, n, steps, m.neurons(), r.ops.synaptic_events, r.ops.synaptic_events as f64 / steps as f64
+        );
+        g.bench_function(format!("liquid_{}_patterns_{}", ne + ni, n), |b| b.iter(|| m.run(x.view()).unwrap()));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
