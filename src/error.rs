@@ -31,6 +31,10 @@ pub enum Error {
     #[error("numerical failure in {context}: {msg}")]
     Numerical { context: String, msg: String },
 
+    /// A trial of an experiment failed; `key` names it (model, params, terrain, scenario, seed).
+    #[error("trial {key}: {source}")]
+    Trial { key: String, #[source] source: Box<Error> },
+
     /// An operating-system I/O error, with the path it concerned.
     #[error("{path}: {source}")]
     Io { path: PathBuf, #[source] source: std::io::Error },

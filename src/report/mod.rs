@@ -1,4 +1,66 @@
-//! Rendering: terminal tables now; the results store, CSV tables, SVG figures and REPORT.md
-//! build on the same metrics types.
+//! Rendering, from `reports/` files alone: the results store, the CSV tables (one file each),
+//! the SVG figures (one file each), and REPORT.md.
 
 pub mod console;
+pub mod context;
+pub mod csv_table;
+pub mod efficiency;
+pub mod figures;
+pub mod grid;
+pub mod plot;
+pub mod report_md;
+pub mod results_store;
+pub mod spikes;
+pub mod stats;
+pub mod table1;
+pub mod table2;
+pub mod traces;
+
+use std::path::{Path, PathBuf};
+
+use crate::error::Result;
+use crate::experiment::plan::fault_scenarios;
+use crate::scenario::Scenario;
+
+/// Table files written by [`write_all`].
+pub const TABLES: [&str; 4] = ["table1.csv", "table2.csv", "grid.csv", "efficiency.csv"];
+
+/// Redraw every table, figure and REPORT.md in `out` from `out/config.toml`, `out/results.csv`,
+/// `out/timings.csv` and `out/traces/`. Returns the path of REPORT.md.
+pub fn write_all(out: &Path) -> Result<PathBuf> {
+    let ctx = context::Ctx::load(out)?;
+    let t1 = table1::write(&ctx, &out.join("table1.csv"))?;
+    let t2 = table2::write(&ctx, &out.join("table2.csv"))?;
+    let g = grid::write(&ctx, &out.join("grid.csv"))?;
+    let eff = efficiency::write(&ctx, &out.join("efficiency.csv"))?;
+    write_figures(&ctx, &t2, &g)?;
+    let md = report_md::render(&ctx, &t1, &t2, &g, &eff);
+    let path = out.join("REPORT.md");
+    crate::atomic_file::write(&path, md.as_bytes())?;
+    Ok(path)
+}
+
+fn write_figures(ctx: &context::Ctx, t2: &[table2::FaultCell], g: &[grid::GridCell]) -> Result<()> {
+    let out = &ctx.out;
+    let c = &ctx.config;
+    let (gm, xp, yp) = c.grid.as_ref().map(|g| (g.model.as_str(), g.x.param.as_str(), g.y.param.as_str())).unwrap_or(("", "x", "y"));
+    figures::fig4::draw(g, gm, xp, yp, &out.join("fig4_grid.svg"))?;
+    let spikes_path = out.join("traces").join(crate::experiment::harness::SPIKES);
+    let spikes = if spikes_path.exists() { Some(spikes::SpikeTrace::read(&spikes_path)?) } else { None };
+    figures::fig6::draw(spikes.as_ref(), &out.join("fig6_rates.svg"))?;
+    figures::fig7::draw(spikes.as_ref(), &out.join("fig7_state.svg"))?;
+    let fig = c.figure_model();
+    let ft = &c.scenarios.terrain;
+    figures::fig8::draw(out, fig, ft, &out.join("fig8_flat.svg"))?;
+    let slopes: Vec<String> = ctx.terrains().into_iter().filter(|t| t != ft).collect();
+    figures::fig9::draw(out, fig, &slopes, &out.join("fig9_slopes.svg"))?;
+    let leg = c.scenarios.window.as_ref().map(|w| w.leg.to_uppercase()).unwrap_or_else(|| "FR".into());
+    let mut sc = format!("leg_{leg}");
+    if c.scenarios.fault_aware_training {
+        sc.push_str("_fatrain");
+    }
+    figures::fig10::draw(t2, fig, &sc, &out.join("fig10_fault.svg"))?;
+    let window = fault_scenarios(c).into_iter().find(|s| matches!(s, Scenario::Window(..)));
+    figures::fig11::draw(out, fig, ft, window.as_ref(), &out.join("fig11_fault_window.svg"))?;
+    Ok(())
+}

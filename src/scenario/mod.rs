@@ -3,5 +3,7 @@
 //! encoding then maps to its centre (25 pA for the spiking models, 0 for rate models).
 
 pub mod fault;
+pub mod scenarios;
 
 pub use fault::Fault;
+pub use scenarios::Scenario;

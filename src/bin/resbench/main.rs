@@ -1,6 +1,9 @@
 //! `resbench`: the command-line front end. Each command is a few lines calling the library.
 
+mod cmd_grid;
 mod cmd_list;
+mod cmd_report;
+mod cmd_reproduce;
 mod cmd_run;
 mod cmd_synthetic;
 
@@ -22,6 +25,12 @@ enum Command {
     List,
     /// Write the synthetic test dataset (known nonlinear map with memory).
     Synthetic(cmd_synthetic::Args),
+    /// Run the whole reproduction (selection, tests, faults) and write the report.
+    Reproduce(cmd_reproduce::Args),
+    /// Run the Fig. 4 topology grid alone.
+    Grid(cmd_grid::Args),
+    /// Redraw tables, figures and REPORT.md from an output directory alone.
+    Report(cmd_report::Args),
 }
 
 fn main() {
@@ -30,6 +39,9 @@ fn main() {
         Command::Run(a) => cmd_run::main(a),
         Command::List => cmd_list::main(),
         Command::Synthetic(a) => cmd_synthetic::main(a),
+        Command::Reproduce(a) => cmd_reproduce::main(a),
+        Command::Grid(a) => cmd_grid::main(a),
+        Command::Report(a) => cmd_report::main(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

@@ -1,0 +1,44 @@
+use std::path::PathBuf;
+use std::time::Instant;
+
+use resbench::experiment::{Harness, Kinds};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Experiment config (TOML).
+    #[arg(long, default_value = "configs/paper.toml")]
+    config: PathBuf,
+    /// Output directory (results, tables, figures, REPORT.md).
+    #[arg(long, default_value = "reports")]
+    out: PathBuf,
+    /// Regenerate the datasets with the simulator first.
+    #[arg(long)]
+    regenerate_datasets: bool,
+}
+
+pub fn main(a: Args) -> resbench::Result<()> {
+    let start = Instant::now();
+    if a.regenerate_datasets {
+        regenerate(&a.config)?;
+    }
+    let h = Harness::new(&a.config, &a.out, Kinds::registry())?;
+    let s = h.reproduce()?;
+    for (stage, r) in [("selection (structure)", s.structure), ("selection (ridge)", s.ridge), ("test", s.final_)] {
+        println!("{stage:<22} {} trials: {} run, {} already in results.csv", r.planned, r.ran, r.skipped);
+    }
+    let report = resbench::report::write_all(&a.out)?;
+    println!("report: {} ({:.1} s)", report.display(), start.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// Hook for the simulator (issue 3): regenerate every dataset of the config before the run.
+fn regenerate(config: &std::path::Path) -> resbench::Result<()> {
+    let c = resbench::experiment::Config::load(config)?;
+    Err(resbench::Error::Config {
+        file: config.to_path_buf(),
+        msg: format!(
+            "--regenerate-datasets: the simulator is not connected to `reproduce` yet; {} dataset(s) would be regenerated",
+            c.datasets.len()
+        ),
+    })
+}

@@ -1,0 +1,249 @@
+//! Config → a deterministic, ordered list of trials. Each trial has a stable key made of the
+//! model name, kind, canonical params, terrain (with a fingerprint of the dataset's numbers),
+//! scenario, seed, readout ridge and split, so a rerun recognises what is already done, and two
+//! stages that ask for the same trial (a grid cell and a ridge candidate) share it.
+//!
+//! Plan order is the order of `models` × terrains × scenarios × seeds in the config; the runner
+//! appends results in this order whatever the thread count.
+
+use std::path::Path;
+
+use crate::data::split::Split;
+use crate::data::Dataset;
+use crate::error::Result;
+use crate::reservoir::ParamMap;
+use crate::scenario::{Fault, Scenario};
+use crate::seed::mix64;
+
+use super::config::Config;
+
+/// Smallest number of samples a split part may have.
+pub const MIN_PART: usize = 10;
+
+/// A loaded terrain dataset.
+#[derive(Debug, Clone)]
+pub struct Terrain {
+    /// Name in tables (`flat`, …).
+    pub name: String,
+    /// The data.
+    pub data: Dataset,
+    /// 16 hex digits hashing every number of the dataset, part of every trial key.
+    pub fingerprint: String,
+}
+
+impl Terrain {
+    /// Wrap a dataset under a name.
+    pub fn new(name: &str, data: Dataset) -> Terrain {
+        let mut h = mix64(data.len() as u64);
+        for v in data.t_s.iter().chain(data.torques.iter()).chain(data.grf.iter()) {
+            h = mix64(h ^ v.to_bits());
+        }
+        Terrain { name: name.to_string(), data, fingerprint: format!("{h:016x}") }
+    }
+
+    /// Read a dataset file.
+    pub fn load(name: &str, path: &Path) -> Result<Terrain> {
+        Ok(Terrain::new(name, crate::data::csv::read_dataset(path, 5 * MIN_PART)?))
+    }
+}
+
+/// A model configuration to run: name, kind, params and readout ridge.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelRun {
+    pub name: String,
+    pub kind: String,
+    pub params: ParamMap,
+    pub ridge: f64,
+}
+
+/// One planned trial.
+#[derive(Debug, Clone)]
+pub struct Trial {
+    /// Stable identity (see the module doc).
+    pub key: String,
+    /// The model.
+    pub model: ModelRun,
+    /// Index into the harness's terrains.
+    pub terrain: usize,
+    /// Terrain name.
+    pub terrain_name: String,
+    /// Scenario.
+    pub scenario: Scenario,
+    /// Faults also on part of the training data.
+    pub fault_aware: bool,
+    /// Reservoir seed.
+    pub seed: u64,
+    /// The split.
+    pub split: Split,
+    /// Trace file (under `<out>/traces/`) to write for a figure, if any.
+    pub trace: Option<String>,
+}
+
+impl Trial {
+    /// Scenario name with the fault-aware suffix.
+    pub fn scenario_name(&self) -> String {
+        let s = self.scenario.name();
+        if self.fault_aware && self.scenario != Scenario::Clean { format!("{s}_fatrain") } else { s }
+    }
+
+    /// The faults on absolute sample indices.
+    pub fn faults(&self) -> Result<Vec<Fault>> {
+        self.scenario.faults(&self.split, self.fault_aware)
+    }
+}
+
+/// Canonical text of a parameter table: `key=value` sorted by key, joined by `;`; floats in
+/// shortest round-trip form, arrays as `[a b]`, strings bare. Never contains `,` or `"`.
+pub fn canonical_params(p: &ParamMap) -> String {
+    let mut keys: Vec<&String> = p.keys().collect();
+    keys.sort();
+    keys.iter().map(|k| format!("{k}={}", value_text(&p[k.as_str()]))).collect::<Vec<_>>().join(";")
+}
+
+fn value_text(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Float(f) => format!("{f:?}"),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Boolean(b) => b.to_string(),
+        toml::Value::String(s) => s.replace([',', '"', '|', ';', '\n'], "_"),
+        toml::Value::Array(a) => format!("[{}]", a.iter().map(value_text).collect::<Vec<_>>().join(" ")),
+        toml::Value::Table(t) => format!("{{{}}}", canonical_params(t)),
+        toml::Value::Datetime(d) => d.to_string(),
+    }
+}
+
+/// The split of a terrain: with the validation tail for selection, without for the final runs.
+pub fn split(config: &Config, n: usize, with_val: bool) -> Result<Split> {
+    let val = if with_val { config.protocol.val_frac } else { 0.0 };
+    Split::chronological(n, config.protocol.train_frac, val, MIN_PART)
+}
+
+/// Build one trial with its key.
+#[allow(clippy::too_many_arguments)]
+pub fn trial(
+    model: &ModelRun,
+    terrains: &[Terrain],
+    terrain: usize,
+    scenario: Scenario,
+    fault_aware: bool,
+    seed: u64,
+    split: Split,
+    trace: Option<String>,
+) -> Trial {
+    let t = &terrains[terrain];
+    let mut tr = Trial {
+        key: String::new(),
+        model: model.clone(),
+        terrain,
+        terrain_name: t.name.clone(),
+        scenario,
+        fault_aware,
+        seed,
+        split,
+        trace,
+    };
+    let s = &tr.split;
+    tr.key = format!(
+        "{}|{}|{}|{}#{}|{}|seed={}|ridge={:?}|split={}-{}-{}",
+        model.name,
+        model.kind,
+        canonical_params(&model.params),
+        t.name,
+        t.fingerprint,
+        tr.scenario_name(),
+        seed,
+        model.ridge,
+        s.train.end,
+        s.val.end,
+        s.test.end
+    );
+    tr
+}
+
+/// Trace file name of a figure trial.
+pub fn trace_name(model: &str, terrain: &str, scenario: &Scenario) -> String {
+    format!("{model}_{terrain}_{}.csv", scenario.name())
+}
+
+/// Validation trials of candidate configurations on the selection terrain (clean, no faults).
+pub fn selection_trials(config: &Config, terrains: &[Terrain], candidates: &[ModelRun]) -> Result<Vec<Trial>> {
+    let ti = terrain_index(terrains, &config.protocol.select_terrain);
+    let sp = split(config, terrains[ti].data.len(), true)?;
+    let mut out = vec![];
+    for c in candidates {
+        for seed in 1..=config.protocol.selection_seeds {
+            out.push(trial(c, terrains, ti, Scenario::Clean, false, seed, sp.clone(), None));
+        }
+    }
+    Ok(out)
+}
+
+/// Index of a terrain by name (validated to exist).
+pub fn terrain_index(terrains: &[Terrain], name: &str) -> usize {
+    terrains.iter().position(|t| t.name == name).expect("terrain names are validated against the config")
+}
+
+/// The fault scenarios of the config, in order.
+pub fn fault_scenarios(config: &Config) -> Vec<Scenario> {
+    use crate::data::channels::{Leg, JOINTS};
+    let s = &config.scenarios;
+    let mut out = vec![];
+    if s.leg_faults {
+        out.extend(Leg::ALL.iter().map(|l| Scenario::Leg(*l)));
+    }
+    for j in &s.joint_faults {
+        if let Some((l, k)) = j.split_once('_') {
+            if let (Some(l), Some(k)) = (Leg::parse(l), JOINTS.iter().position(|x| *x == k)) {
+                out.push(Scenario::Joint(l, k));
+            }
+        }
+    }
+    if let Some(w) = &s.window {
+        if let Some(l) = Leg::parse(&w.leg) {
+            out.push(Scenario::Window(l, w.start, w.end));
+        }
+    }
+    out
+}
+
+/// The test-set trials of the selected models: every terrain clean, then the fault scenarios on
+/// the fault terrain, each over every seed. The figure model at the figure seed writes traces of
+/// its clean runs and of the window scenario.
+pub fn final_trials(config: &Config, terrains: &[Terrain], models: &[ModelRun]) -> Result<Vec<Trial>> {
+    let fig_model = config.figure_model();
+    let fault_t = terrain_index(terrains, &config.scenarios.terrain);
+    let scen = fault_scenarios(config);
+    let mut out = vec![];
+    for m in models {
+        let traced = |seed: u64, terrain: &str, s: &Scenario, wanted: bool| {
+            (wanted && m.name == fig_model && seed == config.figures.seed).then(|| trace_name(&m.name, terrain, s))
+        };
+        for (ti, t) in terrains.iter().enumerate() {
+            let sp = split(config, t.data.len(), false)?;
+            for seed in config.seeds() {
+                let tr = traced(seed, &t.name, &Scenario::Clean, true);
+                out.push(trial(m, terrains, ti, Scenario::Clean, false, seed, sp.clone(), tr));
+            }
+        }
+        let sp = split(config, terrains[fault_t].data.len(), false)?;
+        for s in &scen {
+            for seed in config.seeds() {
+                let tr = traced(seed, &terrains[fault_t].name, s, matches!(s, Scenario::Window(..)));
+                let fa = config.scenarios.fault_aware_training;
+                out.push(trial(m, terrains, fault_t, s.clone(), fa, seed, sp.clone(), tr));
+            }
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn canonical_params_are_sorted_and_comma_free() {
+        let p: ParamMap = toml::from_str("sr = 0.9\nunits = 100\nmode = \"a,b\"\nlist = [1, 2]\nsmall = 1e-6").unwrap();
+        assert_eq!(canonical_params(&p), "list=[1 2];mode=a_b;small=1e-6;sr=0.9;units=100");
+    }
+}

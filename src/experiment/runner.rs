@@ -1,0 +1,179 @@
+//! The runner: trials in parallel (rayon), one progress bar, results appended to
+//! `<out>/results.csv` as they finish, in plan order.
+//!
+//! Determinism: trials are computed in parallel in fixed-size chunks of the plan; each chunk's
+//! rows are appended in plan order once the chunk is done. Every trial is a pure function of its
+//! spec (seeded streams, single-threaded BLAS), so `results.csv` is byte-identical whatever
+//! `RAYON_NUM_THREADS`. Measured times go to `timings.csv`, outside the determinism contract.
+//!
+//! Resumption: trials whose key is already in `results.csv` are skipped (a figure trial whose
+//! trace file is missing reruns to write the trace, without a second row).
+
+use std::collections::HashSet;
+use std::path::Path;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::experiment::kinds::Kinds;
+use crate::experiment::plan::{canonical_params, Terrain, Trial};
+use crate::experiment::trial::{run_trial, TrialSpec};
+use crate::readout::Ridge;
+use crate::report::results_store::{self, ResultRow, Timing, RESULTS, TIMINGS};
+use crate::report::traces::Trace;
+
+/// Trials per chunk between two appends (fixed, so the flush pattern does not depend on the
+/// thread count; the file content never does).
+pub const CHUNK: usize = 16;
+
+/// What a run did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RunStats {
+    /// Distinct trials in the plan.
+    pub planned: usize,
+    /// Already in the results file.
+    pub skipped: usize,
+    /// Computed now.
+    pub ran: usize,
+}
+
+struct Done {
+    row: ResultRow,
+    timing: Timing,
+    trace: Option<Trace>,
+}
+
+/// Run one trial and turn it into a results row (and a trace if asked for).
+pub fn execute(t: &Trial, kinds: &Kinds, terrains: &[Terrain]) -> Result<(ResultRow, Timing, Option<Trace>)> {
+    let wrap = |e: Error| Error::Trial { key: t.key.clone(), source: Box::new(e) };
+    let model = kinds.build(&t.model.kind, &t.model.params, t.seed).map_err(wrap)?;
+    let ds = &terrains[t.terrain].data;
+    let faults = t.faults().map_err(wrap)?;
+    let spec = TrialSpec { dataset: ds, split: t.split.clone(), ridge: Ridge { ridge: t.model.ridge }, faults };
+    let o = run_trial(model.as_ref(), &spec).map_err(wrap)?;
+    let n = ds.len();
+    let ops = o.ops.synaptic_events + o.ops.neuron_updates + o.ops.multiply_adds;
+    let row = ResultRow {
+        key: t.key.clone(),
+        model: t.model.name.clone(),
+        kind: t.model.kind.clone(),
+        params: canonical_params(&t.model.params),
+        terrain: t.terrain_name.clone(),
+        scenario: t.scenario_name(),
+        seed: t.seed,
+        ridge: t.model.ridge,
+        n_train: t.split.train.len(),
+        n_val: t.split.val.len(),
+        n_test: t.split.test.len(),
+        neurons: model.neurons(),
+        state_dim: model.state_dim(),
+        trainable_params: o.trainable_params,
+        fixed_params: model.fixed_params(),
+        synaptic_events: o.ops.synaptic_events,
+        neuron_updates: o.ops.neuron_updates,
+        multiply_adds: o.ops.multiply_adds,
+        ops_per_sample: ops as f64 / n as f64,
+        silent: o.silent,
+        train: o.train,
+        val: o.val,
+        test: o.test,
+    };
+    let timing = Timing { key: t.key.clone(), run_s: o.timings.run_s, fit_s: o.timings.fit_s, samples: n };
+    let trace = t.trace.as_ref().map(|_| {
+        let washout = model.washout();
+        let mut faulty = vec![false; n];
+        for f in &spec.faults {
+            for i in f.samples.clone() {
+                faulty[i] = true;
+            }
+        }
+        let part = (0..n)
+            .map(|i| {
+                let s = &t.split;
+                if i < s.train.start + washout {
+                    "washout"
+                } else if s.train.contains(&i) {
+                    "train"
+                } else if s.val.contains(&i) {
+                    "val"
+                } else {
+                    "test"
+                }
+                .to_string()
+            })
+            .collect();
+        Trace { t_s: ds.t_s.to_vec(), part, faulty, target: o.target.clone(), pred: o.prediction.clone() }
+    });
+    Ok((row, timing, trace))
+}
+
+/// Keys already in the results file.
+pub fn done_keys(out: &Path) -> Result<HashSet<String>> {
+    Ok(results_store::read(&out.join(RESULTS))?.into_iter().map(|r| r.key).collect())
+}
+
+/// Run the trials not yet in `<out>/results.csv`, appending their rows in plan order.
+pub fn run(trials: &[Trial], kinds: &Kinds, terrains: &[Terrain], out: &Path, label: &str) -> Result<RunStats> {
+    let done = done_keys(out)?;
+    let mut seen = HashSet::new();
+    let mut stats = RunStats::default();
+    let mut todo: Vec<&Trial> = vec![];
+    for t in trials {
+        if !seen.insert(t.key.as_str()) {
+            continue;
+        }
+        stats.planned += 1;
+        let trace_missing = t.trace.as_ref().is_some_and(|f| !out.join("traces").join(f).exists());
+        if done.contains(&t.key) && !trace_missing {
+            stats.skipped += 1;
+        } else {
+            todo.push(t);
+        }
+    }
+    let bar = ProgressBar::new(todo.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{msg:>10} [{elapsed_precise}] {wide_bar} {pos}/{len} trials (eta {eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message(label.to_string());
+    for chunk in todo.chunks(CHUNK) {
+        let results: Vec<Result<Done>> = chunk
+            .par_iter()
+            .map(|t| {
+                let r = execute(t, kinds, terrains).map(|(row, timing, trace)| Done { row, timing, trace });
+                bar.inc(1);
+                r
+            })
+            .collect();
+        let mut rows = vec![];
+        let mut timings = vec![];
+        let mut failure = None;
+        for (t, r) in chunk.iter().zip(results) {
+            match r {
+                Ok(d) => {
+                    if let (Some(f), Some(tr)) = (&t.trace, &d.trace) {
+                        tr.write(&out.join("traces").join(f))?;
+                    }
+                    if !done.contains(&t.key) {
+                        rows.push(d.row);
+                        timings.push(d.timing);
+                    }
+                }
+                Err(e) => {
+                    failure = Some(e);
+                    break;
+                }
+            }
+        }
+        results_store::append(&out.join(RESULTS), &rows)?;
+        results_store::append_timings(&out.join(TIMINGS), &timings)?;
+        stats.ran += rows.len();
+        if let Some(e) = failure {
+            bar.abandon();
+            return Err(e);
+        }
+    }
+    bar.finish_and_clear();
+    Ok(stats)
+}

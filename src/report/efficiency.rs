@@ -1,0 +1,97 @@
+//! The "fewer neurons and parameters" claim: per selected model, on its clean final runs.
+//! `efficiency.csv` columns:
+//!
+//! ```text
+//! model, kind, params, ridge, neurons, state_dim, trainable_params, fixed_params,
+//! synaptic_events_per_sample, neuron_updates_per_sample, multiply_adds_per_sample,
+//! ops_per_sample, time_per_sample_us
+//! ```
+//!
+//! Operations are `Run::ops` divided by the samples run (synaptic events + neuron updates for
+//! spiking models, multiply-adds for rate models); time is the measured reservoir-run time
+//! (encoding + run, `timings.csv`) per sample, mean over the seeds — the only non-deterministic
+//! column of the report.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use crate::error::Result;
+
+use super::context::Ctx;
+use super::csv_table::{write as write_csv, Col};
+use super::stats::mean_sd;
+
+/// One model's costs.
+#[derive(Debug, Clone)]
+pub struct Cost {
+    pub model: String,
+    pub kind: String,
+    pub params: String,
+    pub ridge: f64,
+    pub neurons: u64,
+    pub state_dim: u64,
+    pub trainable: u64,
+    pub fixed: u64,
+    pub syn_per_sample: f64,
+    pub upd_per_sample: f64,
+    pub mac_per_sample: f64,
+    pub ops_per_sample: f64,
+    pub time_us: f64,
+}
+
+/// Costs of every selected model with clean final rows.
+pub fn costs(ctx: &Ctx) -> Vec<Cost> {
+    let times: HashMap<&str, f64> = ctx.timings.iter().map(|t| (t.key.as_str(), 1e6 * t.run_s / t.samples.max(1) as f64)).collect();
+    ctx.selected
+        .iter()
+        .filter_map(|m| {
+            let rows = ctx.final_rows(&m.name, None, "clean");
+            let r = rows.first()?;
+            let n = |r: &&crate::report::results_store::ResultRow| (r.n_train + r.n_val + r.n_test) as f64;
+            let per = |f: fn(&crate::report::results_store::ResultRow) -> u64| mean_sd(&rows.iter().map(|r| f(r) as f64 / n(r)).collect::<Vec<_>>()).0;
+            let t: Vec<f64> = rows.iter().filter_map(|r| times.get(r.key.as_str()).copied()).collect();
+            Some(Cost {
+                model: m.name.clone(),
+                kind: m.kind.clone(),
+                params: r.params.clone(),
+                ridge: m.ridge,
+                neurons: r.neurons as u64,
+                state_dim: r.state_dim as u64,
+                trainable: r.trainable_params as u64,
+                fixed: r.fixed_params as u64,
+                syn_per_sample: per(|r| r.synaptic_events),
+                upd_per_sample: per(|r| r.neuron_updates),
+                mac_per_sample: per(|r| r.multiply_adds),
+                ops_per_sample: mean_sd(&rows.iter().map(|r| r.ops_per_sample).collect::<Vec<_>>()).0,
+                time_us: mean_sd(&t).0,
+            })
+        })
+        .collect()
+}
+
+/// Write `efficiency.csv`.
+pub fn write(ctx: &Ctx, path: &Path) -> Result<Vec<Cost>> {
+    let c = costs(ctx);
+    let text = |f: fn(&Cost) -> &String| c.iter().map(|x| f(x).clone()).collect::<Vec<_>>();
+    let int = |f: fn(&Cost) -> u64| c.iter().map(f).collect::<Vec<_>>();
+    let num = |f: fn(&Cost) -> f64| c.iter().map(f).collect::<Vec<_>>();
+    write_csv(
+        path,
+        vec![
+            Col::Text("model", text(|x| &x.model)),
+            Col::Text("kind", text(|x| &x.kind)),
+            Col::Text("params", text(|x| &x.params)),
+            Col::Num("ridge", num(|x| x.ridge)),
+            Col::Int("neurons", int(|x| x.neurons)),
+            Col::Int("state_dim", int(|x| x.state_dim)),
+            Col::Int("trainable_params", int(|x| x.trainable)),
+            Col::Int("fixed_params", int(|x| x.fixed)),
+            Col::Num("synaptic_events_per_sample", num(|x| x.syn_per_sample)),
+            Col::Num("neuron_updates_per_sample", num(|x| x.upd_per_sample)),
+            Col::Num("multiply_adds_per_sample", num(|x| x.mac_per_sample)),
+            Col::Num("ops_per_sample", num(|x| x.ops_per_sample)),
+            Col::Num("time_per_sample_us", num(|x| x.time_us)),
+        ],
+    )?;
+    Ok(c)
+}

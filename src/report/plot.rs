@@ -1,0 +1,89 @@
+//! Shared plotting helpers (plotters, SVG backend only: text is rendered by the viewer, no font
+//! libraries). Every figure is drawn into a string and written atomically.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::{Error, Result};
+
+/// A drawing area of an SVG figure.
+pub type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+/// Result of drawing (plotters' errors are boxed, then reported with the file name).
+pub type Draw = std::result::Result<(), Box<dyn std::error::Error>>;
+
+/// Colour of each leg, in data order FR, HR, FL, HL.
+pub const LEG_COLOURS: [RGBColor; 4] = [RGBColor(214, 39, 40), RGBColor(31, 119, 180), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+/// Target traces.
+pub const TARGET: RGBColor = RGBColor(20, 20, 20);
+/// Caption and label font.
+pub const FONT: &str = "sans-serif";
+
+/// Draw an SVG of `size` pixels into `path` (atomically).
+pub fn svg(path: &Path, size: (u32, u32), draw: impl FnOnce(&Area) -> Draw) -> Result<()> {
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, size).into_drawing_area();
+        let r = root.fill(&WHITE).map_err(|e| e.into()).and_then(|_| draw(&root)).and_then(|_| root.present().map_err(|e| e.into()));
+        r.map_err(|e| Error::data(path, format!("cannot draw the figure: {e}")))?;
+    }
+    crate::atomic_file::write(path, buf.as_bytes())
+}
+
+/// One line of a line panel.
+pub struct Series {
+    pub name: String,
+    pub colour: RGBColor,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// `(lo, hi)` of values with 5 % padding (a unit range if empty or constant).
+pub fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = if hi > lo { 0.05 * (hi - lo) } else { 0.5 };
+    (lo - pad, hi + pad)
+}
+
+/// A line chart with a caption, axis descriptions, a legend and an optional shaded x window.
+pub fn line_panel(area: &Area, caption: &str, x_desc: &str, y_desc: &str, series: &[Series], shade: Option<(f64, f64)>) -> Draw {
+    let (x0, x1) = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let (y0, y1) = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (FONT, 18))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).light_line_style(WHITE.mix(0.0)).draw()?;
+    if let Some((a, b)) = shade {
+        chart
+            .draw_series(std::iter::once(Rectangle::new([(a, y0), (b, y1)], RGBColor(120, 200, 120).mix(0.25).filled())))?
+            .label("fault window")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], RGBColor(120, 200, 120).mix(0.4).filled()));
+    }
+    for s in series {
+        let c = s.colour;
+        chart
+            .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(1)))?
+            .label(s.name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+    }
+    chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
+    Ok(())
+}
+
+/// A figure that cannot be drawn yet: a framed note saying why (so every output file exists).
+pub fn placeholder(path: &Path, title: &str, why: &str) -> Result<()> {
+    svg(path, (800, 300), |root| {
+        root.draw(&Rectangle::new([(5, 5), (795, 295)], BLACK.stroke_width(1)))?;
+        root.draw(&Text::new(title.to_string(), (20, 40), (FONT, 22)))?;
+        for (i, line) in why.split('\n').enumerate() {
+            root.draw(&Text::new(line.to_string(), (20, 90 + 28 * i as i32), (FONT, 16)))?;
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,98 @@
+//! The spike trace of one LSM run, for Figs. 6 and 7: spike times per neuron and the readout
+//! times, `reports/traces/spikes.csv`:
+//!
+//! ```text
+//! event, neuron, t_ms      event ∈ {E, I, readout, tau_ms, window_ms}
+//! ```
+//!
+//! `E`/`I` rows are spikes of liquid neuron `neuron` (E neurons first, as the LSM numbers them);
+//! `readout` rows are the times at which the state is read (neuron empty); `tau_ms` and
+//! `window_ms` carry the state's decay constant and window in `t_ms` (lsm-semantics §1.11:
+//! state_i(r) = Σ_{r−W < t_s < r} exp(−(r − t_s)/τ) over neuron i's spikes t_s).
+//!
+//! The LSM's recorded-run API fills a [`SpikeTrace`] through the harness's spike hook
+//! (`Harness::with_spike_hook`); [`SpikeTrace::new`] is the constructor it calls.
+
+use std::path::Path;
+
+use crate::error::{Error, Result};
+
+/// Spikes of the liquid and the readout grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpikeTrace {
+    /// Spike times (ms) per liquid neuron; the first `n_exc` are excitatory.
+    pub spikes_ms: Vec<Vec<f64>>,
+    /// Number of excitatory neurons.
+    pub n_exc: usize,
+    /// Readout times (ms).
+    pub readout_ms: Vec<f64>,
+    /// State decay constant τ (ms).
+    pub tau_ms: f64,
+    /// State window W (ms).
+    pub window_ms: f64,
+}
+
+impl SpikeTrace {
+    /// The hook's entry point: spike times per neuron (E first), readout times, τ and window.
+    pub fn new(spikes_ms: Vec<Vec<f64>>, n_exc: usize, readout_ms: Vec<f64>, tau_ms: f64, window_ms: f64) -> SpikeTrace {
+        SpikeTrace { spikes_ms, n_exc, readout_ms, tau_ms, window_ms }
+    }
+
+    /// The state of neuron `i` at each readout time (independent of the LSM's own code path).
+    pub fn state(&self, i: usize) -> Vec<f64> {
+        let s = &self.spikes_ms[i];
+        self.readout_ms
+            .iter()
+            .map(|&r| s.iter().filter(|&&t| t > r - self.window_ms && t < r).map(|&t| (-(r - t) / self.tau_ms).exp()).sum())
+            .collect()
+    }
+
+    /// Write the trace atomically.
+    pub fn write(&self, path: &Path) -> Result<()> {
+        let mut s = String::from("event,neuron,t_ms\n");
+        s.push_str(&format!("tau_ms,,{}\nwindow_ms,,{}\n", self.tau_ms, self.window_ms));
+        for (i, sp) in self.spikes_ms.iter().enumerate() {
+            let e = if i < self.n_exc { "E" } else { "I" };
+            for t in sp {
+                s.push_str(&format!("{e},{i},{t}\n"));
+            }
+        }
+        for r in &self.readout_ms {
+            s.push_str(&format!("readout,,{r}\n"));
+        }
+        crate::atomic_file::write(path, s.as_bytes())
+    }
+
+    /// Read a trace file.
+    pub fn read(path: &Path) -> Result<SpikeTrace> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let mut t = SpikeTrace::new(vec![], 0, vec![], 20.0, 60.0);
+        let mut n_exc = 0;
+        for (row, line) in text.lines().enumerate().skip(1) {
+            let f: Vec<&str> = line.split(',').collect();
+            let bad = || Error::data(path, format!("row {}: expected event,neuron,t_ms", row + 1));
+            if f.len() != 3 {
+                return Err(bad());
+            }
+            let v: f64 = f[2].parse().map_err(|_| bad())?;
+            match f[0] {
+                "tau_ms" => t.tau_ms = v,
+                "window_ms" => t.window_ms = v,
+                "readout" => t.readout_ms.push(v),
+                "E" | "I" => {
+                    let i: usize = f[1].parse().map_err(|_| bad())?;
+                    if t.spikes_ms.len() <= i {
+                        t.spikes_ms.resize(i + 1, vec![]);
+                    }
+                    t.spikes_ms[i].push(v);
+                    if f[0] == "E" {
+                        n_exc = n_exc.max(i + 1);
+                    }
+                }
+                _ => return Err(bad()),
+            }
+        }
+        t.n_exc = n_exc;
+        Ok(t)
+    }
+}
