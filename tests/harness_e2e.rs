@@ -240,8 +240,10 @@ fn quick_reproduction_end_to_end() {
     std::fs::remove_file(b.join("fig8_flat.svg")).unwrap();
     report::write_all(&b).unwrap();
     assert!(same("table1.csv") && same("fig8_flat.svg"));
-    let _ = std::fs::remove_dir_all(&a);
-    let _ = std::fs::remove_dir_all(&b);
+    if std::env::var_os("RESBENCH_KEEP").is_none() {
+        let _ = std::fs::remove_dir_all(&a);
+        let _ = std::fs::remove_dir_all(&b);
+    }
 }
 
 fn config_error(edit: impl Fn(String) -> String) -> String {

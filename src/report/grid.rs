@@ -47,9 +47,9 @@ pub fn write(ctx: &Ctx, path: &Path) -> Result<Vec<GridCell>> {
         vec![
             Col::Text("model", rep(&model)),
             Col::Text("x_param", rep(&xp)),
-            Col::Num("x", c.iter().map(|g| g.x as f64).collect()),
+            Col::Int("x", c.iter().map(|g| g.x as u64).collect()),
             Col::Text("y_param", rep(&yp)),
-            Col::Num("y", c.iter().map(|g| g.y as f64).collect()),
+            Col::Int("y", c.iter().map(|g| g.y as u64).collect()),
             Col::Int("seeds", c.iter().map(|g| g.seeds as u64).collect()),
             Col::Num("val_mse_mean", c.iter().map(|g| g.mse.0).collect()),
             Col::Num("val_mse_sd", c.iter().map(|g| g.mse.1).collect()),

@@ -32,7 +32,7 @@ pub const FIGURES: [(&str, &str); 7] = [
     ("fig8_flat.svg", "Fig. 8 — predicted vs target GRF, 4 legs, flat"),
     ("fig9_slopes.svg", "Fig. 9 — FL leg, downhill and uphill"),
     ("fig10_fault.svg", "Fig. 10 — MSE and R per leg: train, test, fault"),
-    ("fig11_fault_window.svg", "Fig. 11 — FR sensors faulty over test samples 200–800"),
+    ("fig11_fault_window.svg", "Fig. 11 — one leg's sensors faulty over a window of test samples (FR, 200–800 in the paper)"),
 ];
 
 fn pm(v: (f64, f64), digits: usize) -> String {
@@ -128,14 +128,16 @@ pub fn summary(ctx: &Ctx, t1: &[Cell]) -> String {
             let Some(o) = find(t1, &m.name, &t, "test", "mean") else { continue };
             comparisons += 1;
             let diff = me.mse.0 - o.mse.0;
-            let spread = (me.mse.1.powi(2) + o.mse.1.powi(2)).sqrt();
+            // one combined std over seeds, but at least 1 % of the baseline (deterministic
+            // models have no spread, and a 0.1 % difference is no result)
+            let spread = (me.mse.1.powi(2) + o.mse.1.powi(2)).sqrt().max(0.01 * o.mse.0);
             let verdict = if diff < -spread {
                 wins += 1;
                 "better than"
             } else if diff > spread {
                 "worse than"
             } else {
-                "within one combined std of"
+                "on par with (within one combined std or 1 %)"
             };
             parts.push(format!("{verdict} `{}` ({:.4})", m.name, o.mse.0));
         }
@@ -145,7 +147,7 @@ pub fn summary(ctx: &Ctx, t1: &[Cell]) -> String {
         }
     }
     if comparisons > 0 {
-        let _ = write!(out, "\n\nOverall `{fig}` is clearly better (by more than one combined std) in {wins} of {comparisons} model×terrain comparisons on clean test data. ");
+        let _ = write!(out, "\n\nOverall `{fig}` is clearly better (by more than one combined std and 1 %) in {wins} of {comparisons} model×terrain comparisons on clean test data. ");
     }
     let baselines: Vec<&str> = ["identity", "tdl"].into_iter().filter(|b| ctx.selected.iter().any(|m| m.kind == *b)).collect();
     if !baselines.is_empty() {

@@ -96,3 +96,45 @@ impl SpikeTrace {
         Ok(t)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trace() -> SpikeTrace {
+        // neuron 0 (E): spikes at 10, 50 and 60 ms; neuron 1 (I): one at 100 ms
+        SpikeTrace::new(vec![vec![10.0, 50.0, 60.0], vec![100.0]], 1, vec![60.0, 120.0], 20.0, 60.0)
+    }
+
+    #[test]
+    fn state_is_the_window_sum_of_decays_with_strict_bounds() {
+        let s = trace().state(0);
+        // readout 60: window (0, 60) holds 10 and 50 (60 is not < 60)
+        assert!((s[0] - ((-50.0f64 / 20.0).exp() + (-10.0f64 / 20.0).exp())).abs() < 1e-15);
+        // readout 120: window (60, 120) is empty (60 is not > 60)
+        assert_eq!(s[1], 0.0);
+        assert!((trace().state(1)[1] - (-1.0f64).exp()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn file_round_trip_and_figures_draw() {
+        let dir = std::env::temp_dir().join(format!("resbench-spikes-{}", std::process::id()));
+        let p = dir.join("spikes.csv");
+        trace().write(&p).unwrap();
+        assert_eq!(SpikeTrace::read(&p).unwrap(), trace());
+        // a denser trace draws both figures
+        let spikes: Vec<Vec<f64>> = (0..18).map(|i| (0..400).map(|k| 0.7 * k as f64 * (i + 3) as f64 % 6000.0).collect()).collect();
+        let mut spikes = spikes;
+        spikes.iter_mut().for_each(|s| s.sort_by(f64::total_cmp));
+        let t = SpikeTrace::new(spikes, 14, (1..=100).map(|k| 60.0 * k as f64).collect(), 20.0, 60.0);
+        crate::report::figures::fig6::draw(Some(&t), &dir.join("fig6.svg")).unwrap();
+        crate::report::figures::fig7::draw(Some(&t), &dir.join("fig7.svg")).unwrap();
+        let svg = std::fs::read_to_string(dir.join("fig7.svg")).unwrap();
+        assert!(svg.contains("neuron 7") && svg.contains("time (ms)"));
+        let rates = crate::report::figures::fig6::rates(&t);
+        assert_eq!(rates.len(), 14);
+        if std::env::var_os("RESBENCH_KEEP").is_none() {
+            let _ = std::fs::remove_dir_all(dir);
+        }
+    }
+}

@@ -32,7 +32,7 @@ pub fn draw(cells: &[FaultCell], model: &str, scenario: &str, path: &Path) -> Re
                 .flat_map(|l| PARTS.iter().filter_map(move |p| get(p.0, l)))
                 .map(|c| val(c).0 + val(c).1)
                 .fold(0.0f64, f64::max);
-            let y_hi = if k == 0 { top * 1.15 + 1e-9 } else { 1.05 };
+            let y_hi = if k == 0 { top * 1.3 + 1e-9 } else { 1.35 };
             let y_lo = if k == 0 {
                 0.0
             } else {

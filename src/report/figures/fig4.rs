@@ -8,7 +8,7 @@ use plotters::style::colors::colormaps::ViridisRGB;
 
 use crate::error::Result;
 use crate::report::grid::GridCell;
-use crate::report::plot::{placeholder, range, svg, FONT};
+use crate::report::plot::{placeholder, svg, FONT};
 
 /// Draw `fig4_grid.svg`.
 pub fn draw(cells: &[GridCell], model: &str, x_param: &str, y_param: &str, path: &Path) -> Result<()> {
@@ -17,8 +17,9 @@ pub fn draw(cells: &[GridCell], model: &str, x_param: &str, y_param: &str, path:
     }
     let lo = cells.iter().map(|c| c.mse.0).fold(f64::INFINITY, f64::min);
     let hi = cells.iter().map(|c| c.mse.0).fold(f64::NEG_INFINITY, f64::max).max(lo + 1e-12);
-    let (x0, x1) = range(cells.iter().map(|c| c.x as f64));
-    let (y0, y1) = range(cells.iter().map(|c| c.y as f64));
+    let span = |v: Vec<f64>| (v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+    let (x0, x1) = span(cells.iter().map(|c| c.x as f64).collect());
+    let (y0, y1) = span(cells.iter().map(|c| c.y as f64).collect());
     let dx = step(cells.iter().map(|c| c.x));
     let dy = step(cells.iter().map(|c| c.y));
     svg(path, (1000, 620), |root| {
@@ -32,6 +33,8 @@ pub fn draw(cells: &[GridCell], model: &str, x_param: &str, y_param: &str, path:
         chart
             .configure_mesh()
             .disable_mesh()
+            .x_label_formatter(&integer)
+            .y_label_formatter(&integer)
             .x_desc(format!("{x_param} (excitatory neurons)"))
             .y_desc(format!("{y_param} (inhibitory neurons)"))
             .draw()?;
@@ -46,7 +49,7 @@ pub fn draw(cells: &[GridCell], model: &str, x_param: &str, y_param: &str, path:
                 [(best.x as f64 - dx / 2.0, best.y as f64 - dy / 2.0), (best.x as f64 + dx / 2.0, best.y as f64 + dy / 2.0)],
                 RED.stroke_width(3),
             )))?
-            .label(format!("selected: {x_param}={}, {y_param}={} (MSE {:.4})", best.x, best.y, best.mse.0))
+            .label(format!("best cell: {x_param}={}, {y_param}={} (MSE {:.4})", best.x, best.y, best.mse.0))
             .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], RED.stroke_width(2)));
         chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
         let mut cb = ChartBuilder::on(&bar)
@@ -55,7 +58,7 @@ pub fn draw(cells: &[GridCell], model: &str, x_param: &str, y_param: &str, path:
             .margin_top(40)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..1.0, lo..hi)?;
-        cb.configure_mesh().disable_mesh().disable_x_axis().y_desc("MSE (normalised units²)").draw()?;
+        cb.configure_mesh().disable_mesh().disable_x_axis().y_label_style((FONT, 12)).y_desc("MSE (normalised units²)").draw()?;
         let n = 64;
         cb.draw_series((0..n).map(|i| {
             let a = lo + (hi - lo) * i as f64 / n as f64;
@@ -71,4 +74,8 @@ fn step(v: impl Iterator<Item = i64>) -> f64 {
     v.sort();
     v.dedup();
     v.windows(2).map(|w| w[1] - w[0]).min().unwrap_or(1).max(1) as f64
+}
+
+fn integer(v: &f64) -> String {
+    if (v - v.round()).abs() < 1e-9 { format!("{:.0}", v) } else { String::new() }
 }
