@@ -35,7 +35,7 @@ pub fn read_dataset(path: &Path, min_rows: usize) -> Result<Dataset> {
         .with_ignore_errors(false)
         .try_into_reader_with_file_path(Some(path.to_path_buf()))
         .and_then(|r| r.finish())
-        .map_err(|e| Error::data(path, format!("cannot parse as CSV: {e}")))?;
+        .map_err(|e| ragged_row(path, header.len()).unwrap_or_else(|| Error::data(path, format!("cannot parse as CSV: {e}"))))?;
     let n = df.height();
     if n == 0 {
         return Err(Error::data(path, "the file has a header but no data rows"));
@@ -58,7 +58,7 @@ pub fn read_dataset(path: &Path, min_rows: usize) -> Result<Dataset> {
         }
     }
     if n < min_rows {
-        return Err(Error::data(path, format!("{n} data rows; the protocol needs at least {min_rows}")));
+        return Err(Error::data(path, format!("only {n} data row(s); the protocol needs at least {min_rows}")));
     }
     let t_s = Array1::from(values[0].clone());
     let torques = Array2::from_shape_fn((n, N_TORQUES), |(r, c)| values[1 + c][r]);
@@ -113,6 +113,32 @@ fn locate_columns(path: &Path, header: &[String]) -> Result<Vec<usize>> {
             })
         })
         .collect()
+}
+
+/// After a parse failure: the first row whose field count differs from the header's, as an error.
+fn ragged_row(path: &Path, n_header: usize) -> Option<Error> {
+    let text = std::fs::read(path).ok()?;
+    let text = String::from_utf8_lossy(&text);
+    text.lines().enumerate().skip(1).find_map(|(i, line)| {
+        let n = count_fields(line.trim_end_matches('\r'));
+        (n != n_header && !line.trim().is_empty()).then(|| Error::Cell {
+            file: path.into(),
+            row: i + 1,
+            column: format!("field {}", n.min(n_header) + 1),
+            msg: format!("this row has {n} fields but the header has {n_header}"),
+        })
+    })
+}
+
+/// Comma-separated fields of one line, honouring double quotes.
+fn count_fields(line: &str) -> usize {
+    let mut quoted = false;
+    1 + line.chars().filter(|&c| {
+        if c == '"' {
+            quoted = !quoted;
+        }
+        c == ',' && !quoted
+    }).count()
 }
 
 fn parse_column(path: &Path, name: &str, col: &Column) -> Result<Vec<f64>> {

@@ -1,0 +1,80 @@
+//! The bad-input corpus (tests/bad_inputs/cases.toml): every malformed dataset or config makes the
+//! real binary exit non-zero, without a panic, with a message naming the file and the row/field.
+//! The well-formed variants under tests/bad_inputs/good/ must load and run.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn corpus() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_inputs")
+}
+
+fn resbench(args: &[String]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_resbench"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the resbench binary runs")
+}
+
+#[derive(serde::Deserialize)]
+struct Cases {
+    case: Vec<Case>,
+}
+
+#[derive(serde::Deserialize)]
+struct Case {
+    file: String,
+    /// Command line; `{file}` is replaced by the case's path. Default: a `run` with `identity`.
+    #[serde(default)]
+    args: Option<Vec<String>>,
+    expect: Vec<String>,
+}
+
+#[test]
+fn every_bad_input_fails_cleanly_and_names_where() {
+    let text = std::fs::read_to_string(corpus().join("cases.toml")).unwrap();
+    let cases: Cases = toml::from_str(&text).unwrap();
+    assert!(cases.case.len() >= 30, "the corpus should have at least 30 cases");
+    let mut failures = Vec::new();
+    for c in &cases.case {
+        let path = corpus().join(&c.file).to_string_lossy().into_owned();
+        let args: Vec<String> = c
+            .args
+            .clone()
+            .unwrap_or_else(|| ["run", "--dataset", "{file}", "--model", "identity"].map(String::from).to_vec())
+            .into_iter()
+            .map(|a| a.replace("{file}", &path))
+            .collect();
+        let out = resbench(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let missing: Vec<&String> = c.expect.iter().filter(|e| !stderr.contains(e.as_str())).collect();
+        if out.status.success() || stderr.contains("panicked") || !missing.is_empty() {
+            failures.push(format!(
+                "{}: exit {:?}, missing {:?} in stderr:\n{}",
+                c.file,
+                out.status.code(),
+                missing,
+                stderr.trim()
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{} case(s) failed:\n{}", failures.len(), failures.join("\n\n"));
+}
+
+#[test]
+fn well_formed_variants_load_and_run() {
+    let mut n = 0;
+    for entry in std::fs::read_dir(corpus().join("good")).unwrap() {
+        let path = entry.unwrap().path();
+        let out = resbench(&["run", "--dataset", &path.to_string_lossy(), "--model", "identity"].map(String::from));
+        assert!(
+            out.status.success(),
+            "{} should load: {}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        n += 1;
+    }
+    assert!(n >= 4);
+}

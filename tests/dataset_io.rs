@@ -1,0 +1,47 @@
+//! Dataset CSV I/O: exact round trip, well-formed variants load to the same numbers, and the
+//! synthetic fixture is what its documented command makes.
+
+use std::path::Path;
+
+use ndarray::s;
+use resbench::data::{csv, synthetic};
+
+fn fixture(p: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+#[test]
+fn csv_round_trip_is_exact() {
+    let ds = synthetic::synthetic_dataset(137, 42);
+    let dir = std::env::temp_dir().join(format!("resbench-rt-{}", std::process::id()));
+    let path = dir.join("rt.csv");
+    csv::write_dataset(&ds, &path).unwrap();
+    let back = csv::read_dataset(&path, 1).unwrap();
+    assert_eq!(back.t_s, ds.t_s);
+    assert_eq!(back.torques, ds.torques);
+    assert_eq!(back.grf, ds.grf);
+    assert_eq!(back.sidecar, ds.sidecar);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn bom_crlf_extra_and_reordered_columns_read_the_same_numbers() {
+    let reference = csv::read_dataset(&fixture("tests/fixtures/synthetic.csv"), 1).unwrap().head(60);
+    for name in ["bom", "crlf", "extra_columns", "reordered_columns", "spaces_after_commas"] {
+        let ds = csv::read_dataset(&fixture(&format!("tests/bad_inputs/good/{name}.csv")), 1).unwrap();
+        assert_eq!(ds.t_s, reference.t_s, "{name}");
+        assert_eq!(ds.torques, reference.torques, "{name}");
+        assert_eq!(ds.grf, reference.grf, "{name}");
+    }
+}
+
+#[test]
+fn committed_fixture_matches_its_generator_command() {
+    // tests/fixtures/synthetic.csv is documented as `resbench synthetic --samples 600 --seed 1`.
+    let ds = csv::read_dataset(&fixture("tests/fixtures/synthetic.csv"), 1).unwrap();
+    let fresh = synthetic::synthetic_dataset(600, 1);
+    assert_eq!(ds.torques, fresh.torques);
+    assert_eq!(ds.grf, fresh.grf);
+    // the GRF map has memory: the target depends on torques two samples back
+    assert!(ds.grf.slice(s![.., 0]).iter().all(|g| *g >= 0.0));
+}
