@@ -1,7 +1,10 @@
 //! `resbench`: the command-line front end. Each command is a few lines calling the library.
 
+mod cmd_grid;
 mod cmd_list;
 mod cmd_replay;
+mod cmd_report;
+mod cmd_reproduce;
 mod cmd_run;
 mod cmd_synthetic;
 
@@ -25,6 +28,12 @@ enum Command {
     List,
     /// Write the synthetic test dataset (known nonlinear map with memory).
     Synthetic(cmd_synthetic::Args),
+    /// Run the whole reproduction (selection, tests, faults) and write the report.
+    Reproduce(cmd_reproduce::Args),
+    /// Run the Fig. 4 topology grid alone.
+    Grid(cmd_grid::Args),
+    /// Redraw tables, figures and REPORT.md from an output directory alone.
+    Report(cmd_report::Args),
 }
 
 fn main() {
@@ -34,6 +43,9 @@ fn main() {
         Command::List => cmd_list::main(),
         Command::Replay(a) => cmd_replay::main(a),
         Command::Synthetic(a) => cmd_synthetic::main(a),
+        Command::Reproduce(a) => cmd_reproduce::main(a),
+        Command::Grid(a) => cmd_grid::main(a),
+        Command::Report(a) => cmd_report::main(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");
