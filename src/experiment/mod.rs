@@ -9,6 +9,7 @@ pub mod kinds;
 pub mod plan;
 pub mod runner;
 pub mod selection;
+pub mod spike_trace;
 pub mod trial;
 
 pub use config::Config;

@@ -1,6 +1,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use resbench::experiment::spike_trace::lsm_spike_hook;
 use resbench::experiment::{Harness, Kinds};
 
 #[derive(clap::Args)]
@@ -21,7 +22,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
     if a.regenerate_datasets {
         regenerate(&a.config)?;
     }
-    let h = Harness::new(&a.config, &a.out, Kinds::registry())?;
+    let h = Harness::new(&a.config, &a.out, Kinds::registry())?.with_spike_hook(lsm_spike_hook());
     let s = h.reproduce()?;
     for (stage, r) in [("selection (structure)", s.structure), ("selection (ridge)", s.ridge), ("test", s.final_)] {
         println!("{stage:<22} {} trials: {} run, {} already in results.csv", r.planned, r.ran, r.skipped);
