@@ -133,6 +133,7 @@ impl Harness {
 
     /// Refuse a results file with rows from a different version of a terrain's dataset.
     fn check_store(&self) -> Result<()> {
+        results_store::repair(&self.out.join(RESULTS))?;
         let rows = results_store::read(&self.out.join(RESULTS))?;
         for t in &self.terrains {
             let mine = format!("|{}#{}|", t.name, t.fingerprint);

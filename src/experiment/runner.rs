@@ -115,6 +115,8 @@ pub fn done_keys(out: &Path) -> Result<HashSet<String>> {
 
 /// Run the trials not yet in `<out>/results.csv`, appending their rows in plan order.
 pub fn run(trials: &[Trial], kinds: &Kinds, terrains: &[Terrain], out: &Path, label: &str) -> Result<RunStats> {
+    results_store::repair(&out.join(RESULTS))?;
+    results_store::repair(&out.join(TIMINGS))?;
     let done = done_keys(out)?;
     let mut seen = HashSet::new();
     let mut stats = RunStats::default();

@@ -180,6 +180,31 @@ impl ResultRow {
     }
 }
 
+/// Crash safety: drop a torn last line (a write cut short by a kill or a crash) so that every
+/// whole row is kept and the rerun recomputes only the lost trial. Rows are appended whole
+/// (one `write_all` + flush per append), so only the last line can be torn. Returns the
+/// dropped text, if any, and warns on stderr.
+pub fn repair(path: &Path) -> Result<Option<String>> {
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(Error::io(path, e)),
+    };
+    if bytes.is_empty() || bytes.ends_with(b"\n") {
+        return Ok(None);
+    }
+    let cut = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let torn = String::from_utf8_lossy(&bytes[cut..]).into_owned();
+    let f = std::fs::OpenOptions::new().write(true).open(path).map_err(|e| Error::io(path, e))?;
+    f.set_len(cut as u64).and_then(|_| f.sync_all()).map_err(|e| Error::io(path, e))?;
+    eprintln!(
+        "warning: {}: dropped a torn last line ({} bytes, an interrupted write); its trial will be rerun",
+        path.display(),
+        torn.len()
+    );
+    Ok(Some(torn))
+}
+
 /// Read every row of a results file (missing file = no rows).
 pub fn read(path: &Path) -> Result<Vec<ResultRow>> {
     let text = match std::fs::read_to_string(path) {
@@ -219,7 +244,7 @@ fn append_lines(path: &Path, header: &str, lines: &[String]) -> Result<()> {
         buf.push_str(l);
         buf.push('\n');
     }
-    f.write_all(buf.as_bytes()).and_then(|_| f.flush()).map_err(|e| Error::io(path, e))
+    f.write_all(buf.as_bytes()).and_then(|_| f.sync_data()).map_err(|e| Error::io(path, e))
 }
 
 /// Append rows (in the given order), writing the header first if the file is new.
@@ -273,6 +298,23 @@ pub fn read_timings(path: &Path) -> Result<Vec<Timing>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_torn_last_line_is_dropped_and_whole_rows_kept() {
+        let dir = std::env::temp_dir().join(format!("resbench-torn-{}", std::process::id()));
+        let p = dir.join(RESULTS);
+        let _ = std::fs::remove_dir_all(&dir);
+        append(&p, &[row(true), row(false)]).unwrap();
+        let whole = std::fs::read(&p).unwrap();
+        let line = row(true).to_line();
+        std::fs::write(&p, [&whole[..], &line.as_bytes()[..line.len() / 2]].concat()).unwrap();
+        assert!(read(&p).is_err(), "a torn row does not parse");
+        assert!(repair(&p).unwrap().is_some());
+        assert_eq!(std::fs::read(&p).unwrap(), whole);
+        assert_eq!(read(&p).unwrap().len(), 2);
+        assert!(repair(&p).unwrap().is_none(), "a whole file is left alone");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     fn row(val: bool) -> ResultRow {
         let mut m = Metrics::default();
