@@ -29,5 +29,6 @@ pub mod report;
 pub mod reservoir;
 pub mod scenario;
 pub mod seed;
+pub mod sim;
 
 pub use error::{Error, Result};

@@ -2,6 +2,7 @@
 
 mod cmd_list;
 mod cmd_run;
+mod cmd_simulate;
 mod cmd_synthetic;
 
 use clap::{Parser, Subcommand};
@@ -20,6 +21,8 @@ enum Command {
     Run(cmd_run::Args),
     /// List the registered models.
     List,
+    /// Simulate the quadruped and write a dataset (CSV + JSON sidecar).
+    Simulate(cmd_simulate::Args),
     /// Write the synthetic test dataset (known nonlinear map with memory).
     Synthetic(cmd_synthetic::Args),
 }
@@ -30,6 +33,7 @@ fn main() {
         Command::Run(a) => cmd_run::main(a),
         Command::List => cmd_list::main(),
         Command::Synthetic(a) => cmd_synthetic::main(a),
+        Command::Simulate(a) => cmd_simulate::main(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

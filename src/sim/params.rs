@@ -1,0 +1,272 @@
+//! Every figure of the simulated robot, its servos, its gait and the integrator, in one struct.
+//!
+//! Each field says its default, its unit and where the figure comes from: a published value
+//! (robot.md "Lilibot" table: Sun, Xiong, Dai, Manoonpong 2020; the XM430-W350 data sheet), the
+//! verified rapier recipe (robot.md "rapier3d 0.36"), or "estimate" (from public parts lists and
+//! photos, not published). The sidecar of every generated dataset records the whole struct.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::reservoir::params::check;
+
+/// The robot, servo, gait and integrator parameters (rapier's `IntegrationParameters` style).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimParams {
+    // ── body ────────────────────────────────────────────────────────────────
+    /// Trunk mass (default 1.62 kg; estimate, so that the robot weighs 2.5 kg in total).
+    pub trunk_mass_kg: f64,
+    /// Trunk box length × width × height (default 0.26 × 0.16 × 0.05 m; estimate from the
+    /// published 30 × 17.5 × 20 cm standing size).
+    pub trunk_size_m: [f64; 3],
+    /// Longitudinal distance of each hip1 joint from the trunk centre (default 0.10 m; estimate).
+    pub hip_x_m: f64,
+    /// Lateral distance of each hip1 joint from the trunk centre (default 0.065 m; estimate).
+    pub hip_y_m: f64,
+    /// Vertical offset hip1 → hip2 (default 0.045 m; estimate).
+    pub hip_offset_m: f64,
+    /// Lateral (outward) offset hip1 → hip2, which sets the stance width (default 0.03 m, feet
+    /// 0.19 m apart; estimate: Lilibot's hip2 servo sits outside the hip1 servo).
+    pub hip_lateral_offset_m: f64,
+    /// Femur length hip2 → knee (default 0.070 m; the lab's kinematics).
+    pub femur_m: f64,
+    /// Tibia length knee → foot centre (default 0.085 m; the lab's kinematics).
+    pub tibia_m: f64,
+    /// Hip link mass, one per leg (default 0.10 kg; estimate: the hip servos' share).
+    pub hip_mass_kg: f64,
+    /// Femur mass (default 0.02 kg; estimate).
+    pub femur_mass_kg: f64,
+    /// Tibia mass, including the knee servo (default 0.09 kg; estimate).
+    pub tibia_mass_kg: f64,
+    /// Foot mass, below the force sensor (default 0.01 kg; estimate).
+    pub foot_mass_kg: f64,
+    /// Foot sphere radius (default 0.012 m; estimate: rubber tip).
+    pub foot_radius_m: f64,
+    /// Radius of the link capsules (default 0.008 m, smaller than the foot; estimate).
+    pub link_radius_m: f64,
+    /// Foot friction coefficient (default 0.8; estimate: rubber). The contact uses the smaller
+    /// of the foot's and the ground's coefficient.
+    pub foot_friction: f64,
+    /// Ground friction coefficient (default 0.8; estimate). `--friction` overrides it.
+    pub ground_friction: f64,
+    /// Nominal femur angle from the vertical, knee ahead of the hip (default 0.6 rad; estimate:
+    /// gives a standing height ≈ 0.2 m with the foot straight below hip2). The tibia angle
+    /// follows from "foot below hip2". Joint angle 0 of hip2 and knee is this nominal pose.
+    pub nominal_femur_angle_rad: f64,
+
+    // ── servos (Dynamixel XM430-W350-R) ─────────────────────────────────────
+    /// Stall torque = motor torque limit (default 4.1 N·m at 12 V; data sheet).
+    pub servo_max_torque_nm: f64,
+    /// No-load speed = slew limit of the position command (default 4.8 rad/s = 46 rpm; data sheet).
+    pub servo_max_speed_rad_s: f64,
+    /// Position-control stiffness of the ForceBased motor (default 20 N·m/rad; the verified recipe).
+    pub servo_stiffness_nm_per_rad: f64,
+    /// Position-control damping (default 0.1 N·m·s/rad; the verified recipe; keep 0.05–0.2).
+    pub servo_damping_nms_per_rad: f64,
+
+    // ── gait (open-loop trot) ───────────────────────────────────────────────
+    /// Trot frequency (default 1.33 Hz, period 751.9 ms: not a multiple of the sample period;
+    /// the lab's 1.2–1.35 Hz).
+    pub gait_frequency_hz: f64,
+    /// Hip2 (flexion) amplitude at stride scale 1 (default 0.2 rad; the lab's open-loop trot).
+    pub hip2_amplitude_rad: f64,
+    /// Knee amplitude (default 0.15 rad; the lab's open-loop trot).
+    pub knee_amplitude_rad: f64,
+    /// Constant hip1 (abduction) command (default 0 rad; the lab's trot).
+    pub hip1_command_rad: f64,
+    /// Time standing still before the gait starts (default 0.5 s; estimate).
+    pub stand_s: f64,
+    /// Amplitude ramp-in duration after standing (default 1.0 s; robot.md "Gait").
+    pub ramp_s: f64,
+    /// Target forward speed of the speed trim (default 0.045 m/s; estimate, the open-loop gait's
+    /// own speed on flat ground).
+    pub target_speed_m_s: f64,
+    /// Integral gain of the speed trim on the stride scale (default 0.5 (m/s)⁻¹·s⁻¹; estimate).
+    /// 0 disables the trim.
+    pub speed_trim_gain: f64,
+    /// Time constant of the low-pass forward-speed estimate the trim uses (default 1.5 s; estimate).
+    pub speed_trim_tau_s: f64,
+    /// Stride-scale range of the speed trim (default [0.7, 1.3]; estimate: wider strides tip the robot over).
+    pub stride_scale_range: [f64; 2],
+    /// Proportional heading-trim gain: left/right stride difference per rad of yaw error
+    /// (default 0.5 rad⁻¹; estimate). 0 disables the trim.
+    pub heading_trim_gain: f64,
+    /// Largest left/right stride difference of the heading trim (default 0.3; estimate).
+    pub heading_trim_max: f64,
+
+    // ── integrator and sampling ─────────────────────────────────────────────
+    /// Physics time step (default 0.001 s; the verified recipe: 5 ms collapses).
+    pub dt_s: f64,
+    /// rapier sub-steps per step, `num_solver_iterations` (default 4; the verified recipe).
+    pub substeps: usize,
+    /// Dataset sample period (default 0.05 s; CoppeliaSim's default simulation step).
+    pub sample_period_s: f64,
+    /// Simulated time dropped before recording, standing and ramp included (default 3.0 s,
+    /// must be ≥ 2 s and ≥ stand + ramp).
+    pub warmup_s: f64,
+    /// Gravitational acceleration, along −z (default 9.81 m/s²).
+    pub gravity_m_s2: f64,
+}
+
+impl Default for SimParams {
+    fn default() -> Self {
+        SimParams {
+            trunk_mass_kg: 1.62,
+            trunk_size_m: [0.26, 0.16, 0.05],
+            hip_x_m: 0.10,
+            hip_y_m: 0.065,
+            hip_offset_m: 0.045,
+            hip_lateral_offset_m: 0.03,
+            femur_m: 0.070,
+            tibia_m: 0.085,
+            hip_mass_kg: 0.10,
+            femur_mass_kg: 0.02,
+            tibia_mass_kg: 0.09,
+            foot_mass_kg: 0.01,
+            foot_radius_m: 0.012,
+            link_radius_m: 0.008,
+            foot_friction: 0.8,
+            ground_friction: 0.8,
+            nominal_femur_angle_rad: 0.6,
+            servo_max_torque_nm: 4.1,
+            servo_max_speed_rad_s: 4.8,
+            servo_stiffness_nm_per_rad: 20.0,
+            servo_damping_nms_per_rad: 0.1,
+            gait_frequency_hz: 1.33,
+            hip2_amplitude_rad: 0.2,
+            knee_amplitude_rad: 0.15,
+            hip1_command_rad: 0.0,
+            stand_s: 0.5,
+            ramp_s: 1.0,
+            target_speed_m_s: 0.045,
+            speed_trim_gain: 0.5,
+            speed_trim_tau_s: 1.5,
+            stride_scale_range: [0.7, 1.3],
+            heading_trim_gain: 0.5,
+            heading_trim_max: 0.3,
+            dt_s: 0.001,
+            substeps: 4,
+            sample_period_s: 0.05,
+            warmup_s: 3.0,
+            gravity_m_s2: 9.81,
+        }
+    }
+}
+
+impl SimParams {
+    /// Mass of one leg (hip link, femur, tibia, foot), kg.
+    pub fn leg_mass_kg(&self) -> f64 {
+        self.hip_mass_kg + self.femur_mass_kg + self.tibia_mass_kg + self.foot_mass_kg
+    }
+
+    /// Total robot mass without payload, kg (2.5 kg by default).
+    pub fn robot_mass_kg(&self) -> f64 {
+        self.trunk_mass_kg + 4.0 * self.leg_mass_kg()
+    }
+
+    /// Physics steps per sample (50 by default).
+    pub fn steps_per_sample(&self) -> usize {
+        (self.sample_period_s / self.dt_s).round() as usize
+    }
+
+    /// Check every figure; the error names the parameter and its allowed range.
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in [
+            ("trunk_mass_kg", self.trunk_mass_kg),
+            ("hip_offset_m", self.hip_offset_m),
+            ("femur_m", self.femur_m),
+            ("tibia_m", self.tibia_m),
+            ("hip_mass_kg", self.hip_mass_kg),
+            ("femur_mass_kg", self.femur_mass_kg),
+            ("tibia_mass_kg", self.tibia_mass_kg),
+            ("foot_mass_kg", self.foot_mass_kg),
+            ("foot_radius_m", self.foot_radius_m),
+            ("link_radius_m", self.link_radius_m),
+            ("hip_x_m", self.hip_x_m),
+            ("hip_y_m", self.hip_y_m),
+            ("servo_max_torque_nm", self.servo_max_torque_nm),
+            ("servo_max_speed_rad_s", self.servo_max_speed_rad_s),
+            ("servo_stiffness_nm_per_rad", self.servo_stiffness_nm_per_rad),
+            ("gait_frequency_hz", self.gait_frequency_hz),
+            ("speed_trim_tau_s", self.speed_trim_tau_s),
+            ("gravity_m_s2", self.gravity_m_s2),
+        ] {
+            check::positive(name, v)?;
+        }
+        for (name, v) in self.trunk_size_m.iter().enumerate() {
+            check::positive(&format!("trunk_size_m[{name}]"), *v)?;
+        }
+        for (name, v) in [
+            ("servo_damping_nms_per_rad", self.servo_damping_nms_per_rad),
+            ("hip_lateral_offset_m", self.hip_lateral_offset_m),
+            ("hip2_amplitude_rad", self.hip2_amplitude_rad),
+            ("knee_amplitude_rad", self.knee_amplitude_rad),
+            ("stand_s", self.stand_s),
+            ("ramp_s", self.ramp_s),
+            ("target_speed_m_s", self.target_speed_m_s),
+            ("speed_trim_gain", self.speed_trim_gain),
+            ("heading_trim_gain", self.heading_trim_gain),
+            ("heading_trim_max", self.heading_trim_max),
+        ] {
+            check::non_negative(name, v)?;
+        }
+        check::in_range("foot_friction", self.foot_friction, 0.0, 10.0)?;
+        check::in_range("ground_friction", self.ground_friction, 0.0, 10.0)?;
+        check::in_range("nominal_femur_angle_rad", self.nominal_femur_angle_rad, -1.2, 1.2)?;
+        check::in_range("hip1_command_rad", self.hip1_command_rad, -0.5, 0.5)?;
+        check::in_range("hip2_amplitude_rad", self.hip2_amplitude_rad, 0.0, 1.0)?;
+        check::in_range("knee_amplitude_rad", self.knee_amplitude_rad, 0.0, 1.2)?;
+        if self.link_radius_m > self.foot_radius_m {
+            return Err(Error::param("link_radius_m", self.link_radius_m, "a radius ≤ foot_radius_m (only feet may reach the ground)"));
+        }
+        if self.femur_m * self.nominal_femur_angle_rad.sin().abs() >= self.tibia_m {
+            return Err(Error::param("nominal_femur_angle_rad", self.nominal_femur_angle_rad, "an angle with femur_m·|sin α| < tibia_m (foot below hip2)"));
+        }
+        let [lo, hi] = self.stride_scale_range;
+        if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi <= 3.0) {
+            return Err(Error::param("stride_scale_range", format!("[{lo}, {hi}]"), "[lo, hi] with 0 ≤ lo ≤ hi ≤ 3"));
+        }
+        check::in_range("dt_s", self.dt_s, 1e-5, 0.002)?;
+        if self.substeps == 0 || self.substeps > 64 {
+            return Err(Error::param("substeps", self.substeps, "an integer in [1, 64]"));
+        }
+        check::in_range("sample_period_s", self.sample_period_s, self.dt_s, 10.0)?;
+        let ratio = self.sample_period_s / self.dt_s;
+        if (ratio - ratio.round()).abs() > 1e-6 {
+            return Err(Error::param("sample_period_s", self.sample_period_s, "a whole multiple of dt_s"));
+        }
+        let cycles = 1.0 / (self.gait_frequency_hz * self.sample_period_s);
+        if (cycles - cycles.round()).abs() < 1e-3 {
+            return Err(Error::param(
+                "gait_frequency_hz",
+                self.gait_frequency_hz,
+                "a frequency whose period is not a whole multiple of sample_period_s (so successive cycles are sampled at different phases)",
+            ));
+        }
+        check::in_range("warmup_s", self.warmup_s, 2.0f64.max(self.stand_s + self.ramp_s), 1e4)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_lilibot_like_and_valid() {
+        let p = SimParams::default();
+        p.validate().unwrap();
+        assert!((p.robot_mass_kg() - 2.5).abs() < 1e-9);
+        assert_eq!(p.steps_per_sample(), 50);
+    }
+
+    #[test]
+    fn period_multiple_of_sample_is_rejected() {
+        let p = SimParams { gait_frequency_hz: 1.25, ..SimParams::default() }; // 0.8 s = 16 × 50 ms
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("gait_frequency_hz"), "{e}");
+        let p = SimParams { warmup_s: 1.0, ..SimParams::default() };
+        assert!(p.validate().unwrap_err().to_string().contains("warmup_s"));
+    }
+}
