@@ -30,5 +30,6 @@ pub mod reservoir;
 pub mod scenario;
 pub mod seed;
 pub mod sim;
+pub mod snn;
 
 pub use error::{Error, Result};

@@ -1,6 +1,10 @@
 //! `resbench`: the command-line front end. Each command is a few lines calling the library.
 
+mod cmd_grid;
 mod cmd_list;
+mod cmd_replay;
+mod cmd_report;
+mod cmd_reproduce;
 mod cmd_run;
 mod cmd_simulate;
 mod cmd_synthetic;
@@ -19,12 +23,20 @@ struct Cli {
 enum Command {
     /// Run one model on one dataset and print per-leg learning and test metrics.
     Run(cmd_run::Args),
+    /// Re-run a NEST reference directory and compare spikes, V_m/U_m, states, synapses.
+    Replay(cmd_replay::Args),
     /// List the registered models.
     List,
     /// Simulate the quadruped and write a dataset (CSV + JSON sidecar).
     Simulate(cmd_simulate::Args),
     /// Write the synthetic test dataset (known nonlinear map with memory).
     Synthetic(cmd_synthetic::Args),
+    /// Run the whole reproduction (selection, tests, faults) and write the report.
+    Reproduce(cmd_reproduce::Args),
+    /// Run the Fig. 4 topology grid alone.
+    Grid(cmd_grid::Args),
+    /// Redraw tables, figures and REPORT.md from an output directory alone.
+    Report(cmd_report::Args),
 }
 
 fn main() {
@@ -32,8 +44,12 @@ fn main() {
     let result = match cli.command {
         Command::Run(a) => cmd_run::main(a),
         Command::List => cmd_list::main(),
+        Command::Replay(a) => cmd_replay::main(a),
         Command::Synthetic(a) => cmd_synthetic::main(a),
         Command::Simulate(a) => cmd_simulate::main(a),
+        Command::Reproduce(a) => cmd_reproduce::main(a),
+        Command::Grid(a) => cmd_grid::main(a),
+        Command::Report(a) => cmd_report::main(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");
