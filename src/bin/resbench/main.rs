@@ -6,6 +6,7 @@ mod cmd_replay;
 mod cmd_report;
 mod cmd_reproduce;
 mod cmd_run;
+mod cmd_simulate;
 mod cmd_synthetic;
 
 use clap::{Parser, Subcommand};
@@ -26,6 +27,8 @@ enum Command {
     Replay(cmd_replay::Args),
     /// List the registered models.
     List,
+    /// Simulate the quadruped and write a dataset (CSV + JSON sidecar).
+    Simulate(cmd_simulate::Args),
     /// Write the synthetic test dataset (known nonlinear map with memory).
     Synthetic(cmd_synthetic::Args),
     /// Run the whole reproduction (selection, tests, faults) and write the report.
@@ -43,6 +46,7 @@ fn main() {
         Command::List => cmd_list::main(),
         Command::Replay(a) => cmd_replay::main(a),
         Command::Synthetic(a) => cmd_synthetic::main(a),
+        Command::Simulate(a) => cmd_simulate::main(a),
         Command::Reproduce(a) => cmd_reproduce::main(a),
         Command::Grid(a) => cmd_grid::main(a),
         Command::Report(a) => cmd_report::main(a),
