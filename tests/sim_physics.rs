@@ -18,8 +18,8 @@ fn flat_run() -> &'static (SimConfig, Dataset, Diagnostics) {
 
 fn standing(terrain: Terrain) -> (SimConfig, Dataset, Diagnostics) {
     let mut cfg = SimConfig::new(terrain, 60, 1);
-    cfg.params.hip2_amplitude_rad = 0.0;
-    cfg.params.knee_amplitude_rad = 0.0;
+    cfg.params.target_speed_m_s = 0.0;
+    cfg.params.swing_height_m = 0.0;
     let (ds, d) = generate_with_diagnostics(&cfg, |_| {}).unwrap();
     (cfg, ds, d)
 }

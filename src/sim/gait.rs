@@ -1,37 +1,43 @@
-//! The open-loop trot: one phase oscillator mapped to the 12 joint targets, with an amplitude
-//! ramp-in and slow speed and heading trims (robot.md "Gait").
+//! The trot: one phase oscillator, a stance/swing foot trajectory per leg, inverse kinematics
+//! to the 12 joint targets, an amplitude ramp-in and slow speed and heading trims
+//! (robot.md "Gait"; the joint angles follow from kinematics.rs).
 //!
 //! ```text
-//! φ̇ = 2π f(t)                                         (f = gait_frequency_hz × schedule factor)
+//! φ̇ = f(t)                                  (cycles/s; f = gait_frequency_hz × schedule factor)
+//! θ_l = frac(φ + ψ_l)                       leg phase; ψ = 0 for FR, HL and ½ for HR, FL
 //! a(t) = 0 while standing, then a smoothstep from 0 to 1 over ramp_s
-//! hip1_l = c₁
-//! hip2_l = a · s · (1 ± d) · A₂ · sin(φ + ψ_l)          (+ for left legs, − for right legs)
-//! knee_l = −a · A₃ · cos(φ + ψ_l)
+//! S_l = a · s · (1 ± d) · v* / f · β        stride length (+ left, − right); β = duty_factor
+//! stance θ < β:  x = S/2 − S·θ/β,  z = 0                      (foot sweeps back on the ground)
+//! swing  θ ≥ β:  u = (θ−β)/(1−β),  x = −S/2 + S·(u − sin(2πu)/2π),  z = a·H·sin²(πu)
+//! (q₂, q₃) = IK(x, −h + z)                  hip1 = c₁ (constant)
 //! ```
 //!
-//! ψ = 0 for FR and HL, π for HR and FL: a trot (diagonal partners in phase, pairs 180°
-//! apart). Joint angles are offsets from the nominal pose (robot.rs); +hip2 swings the foot
-//! backwards and +knee bends the knee, so the knee is extended (foot low, stance) while hip2
-//! sweeps the foot backwards (cos > 0) and bent (swing) while it comes forward: the robot walks
-//! towards +x. Every target is slew-limited to the servo's no-load speed.
+//! Diagonal partners share a phase and the pairs are half a cycle apart: a trot, with both
+//! pairs on the ground for (2β − 1) of the cycle. In stance every foot moves backwards at
+//! S/(βT) = v*·s·(1 ± d) relative to its hip, so the trunk walks forward at about v* without
+//! the feet slipping; in swing the knee folds (the IK shortens the leg by z, clearance H) and
+//! hip2 brings the foot forward with zero velocity at lift-off and touch-down (the cycloid).
+//! Every target is slew-limited to the servo's no-load speed.
 //!
-//! Trims (documented controller, slow compared with the 0.75 s gait cycle):
-//! - speed: v̄ is the forward trunk speed (along the ground's x direction) low-passed with time
-//!   constant τ; after the ramp the stride scale s integrates ṡ = k_v (v* − v̄), clamped to
-//!   `stride_scale_range`.
-//! - heading: with yaw ψ and lateral offset y, the heading error e = ψ + y / 0.5 m is turned into
-//!   a left/right stride difference d = clamp(k_h e, ±heading_trim_max): a robot yawed to the
-//!   left (e > 0) lengthens its left strides and turns back right.
+//! Trims (documented controller, slower than the 0.75 s gait cycle):
+//! - speed: v̄ is the forward trunk speed (along the ground's walking direction) low-passed with
+//!   time constant τ; after the ramp the stride scale s integrates ṡ = k_v (v* − v̄) / v*,
+//!   clamped to `stride_scale_range`.
+//! - heading: with yaw ψ, yaw rate ω and lateral offset y, the heading error
+//!   e = ψ + y / 0.5 m + k_ω ω is turned into a left/right stride difference
+//!   d = clamp(k_h e, ±heading_trim_max): a robot yawed to the left (e > 0) lengthens its left
+//!   strides and turns back right.
 
 use std::f64::consts::{PI, TAU};
 
+use super::kinematics::LegGeometry;
 use super::params::SimParams;
 
 /// Lateral distance that gives a heading correction of 1 rad, m.
 pub const LATERAL_TRIM_M: f64 = 0.5;
 
-/// Phase offsets of the legs in data order FR, HR, FL, HL.
-pub const LEG_PHASE: [f64; 4] = [0.0, PI, PI, 0.0];
+/// Phase offsets of the legs in data order FR, HR, FL, HL, in cycles.
+pub const LEG_PHASE: [f64; 4] = [0.0, 0.5, 0.5, 0.0];
 
 /// What the gait needs to know about the trunk each step.
 #[derive(Debug, Clone, Copy, Default)]
@@ -40,13 +46,28 @@ pub struct TrunkFeedback {
     pub forward_speed: f64,
     /// Yaw (heading) of the trunk's x axis about world z, rad.
     pub yaw: f64,
+    /// Yaw rate about world z, rad/s.
+    pub yaw_rate: f64,
     /// Lateral (world y) position, m.
     pub lateral: f64,
+}
+
+/// The foot target of a leg at phase θ (cycles, in [0, 1)) relative to its nominal point:
+/// (forward x, up z), m, for stride `stride` and clearance `height`.
+pub fn foot_offset(theta: f64, duty: f64, stride: f64, height: f64) -> (f64, f64) {
+    if theta < duty {
+        (stride * (0.5 - theta / duty), 0.0)
+    } else {
+        let u = (theta - duty) / (1.0 - duty);
+        let s = (PI * u).sin();
+        (stride * (-0.5 + u - (TAU * u).sin() / TAU), height * s * s)
+    }
 }
 
 /// The oscillator and trim state.
 #[derive(Debug, Clone)]
 pub struct Gait {
+    geom: LegGeometry,
     phase: f64,
     speed_lp: f64,
     stride: f64,
@@ -61,7 +82,7 @@ impl Gait {
         for l in 0..4 {
             targets[3 * l] = p.hip1_command_rad;
         }
-        Gait { phase: 0.0, speed_lp: 0.0, stride: 1.0, diff: 0.0, targets }
+        Gait { geom: LegGeometry::new(p), phase: 0.0, speed_lp: 0.0, stride: 1.0, diff: 0.0, targets }
     }
 
     /// Current joint targets, data order (leg-major: FR h1, h2, k, HR …), rad.
@@ -72,6 +93,16 @@ impl Gait {
     /// The current stride scale s of the speed trim.
     pub fn stride_scale(&self) -> f64 {
         self.stride
+    }
+
+    /// The current left/right stride difference d of the heading trim.
+    pub fn stride_difference(&self) -> f64 {
+        self.diff
+    }
+
+    /// Phase of leg `l` in cycles, [0, 1).
+    pub fn leg_phase(&self, l: usize) -> f64 {
+        (self.phase + LEG_PHASE[l]).fract()
     }
 
     /// Amplitude envelope at time t (0 while standing, smoothstep over the ramp, then 1).
@@ -90,28 +121,29 @@ impl Gait {
     /// target-speed factors from the condition schedule, and update the targets.
     pub fn step(&mut self, p: &SimParams, t: f64, dt: f64, freq_factor: f64, speed_factor: f64, fb: TrunkFeedback) {
         let a = Self::envelope(p, t);
+        let f = p.gait_frequency_hz * freq_factor;
         if a > 0.0 {
-            self.phase = (self.phase + TAU * p.gait_frequency_hz * freq_factor * dt) % TAU;
+            self.phase = (self.phase + f * dt).fract();
         }
+        let target = p.target_speed_m_s * speed_factor;
         self.speed_lp += (fb.forward_speed - self.speed_lp) * (dt / p.speed_trim_tau_s).min(1.0);
         if a >= 1.0 {
-            let target = p.target_speed_m_s * speed_factor;
-            let [lo, hi] = p.stride_scale_range;
-            self.stride = (self.stride + p.speed_trim_gain * (target - self.speed_lp) * dt).clamp(lo, hi);
-            let e = fb.yaw + fb.lateral / LATERAL_TRIM_M;
+            if target > 0.0 {
+                let [lo, hi] = p.stride_scale_range;
+                self.stride = (self.stride + p.speed_trim_gain * (target - self.speed_lp) / target * dt).clamp(lo, hi);
+            }
+            let e = fb.yaw + fb.lateral / LATERAL_TRIM_M + p.yaw_rate_gain_s * fb.yaw_rate;
             self.diff = (p.heading_trim_gain * e).clamp(-p.heading_trim_max, p.heading_trim_max);
         }
+        let base = a * self.stride * target / f * p.duty_factor;
+        let height = a * p.swing_height_m;
+        let depth = self.geom.depth();
         let max_change = p.servo_max_speed_rad_s * dt;
-        for (l, psi) in LEG_PHASE.iter().enumerate() {
-            let left = l >= 2;
-            let side = if left { 1.0 + self.diff } else { 1.0 - self.diff };
-            let ph = self.phase + psi;
-            let want = [
-                p.hip1_command_rad,
-                a * self.stride * side * p.hip2_amplitude_rad * ph.sin(),
-                -a * p.knee_amplitude_rad * ph.cos(),
-            ];
-            for (j, w) in want.iter().enumerate() {
+        for l in 0..4 {
+            let side = if l >= 2 { 1.0 + self.diff } else { 1.0 - self.diff };
+            let (x, z) = foot_offset(self.leg_phase(l), p.duty_factor, base * side, height);
+            let (q2, q3) = self.geom.inverse(x, -depth + z);
+            for (j, w) in [p.hip1_command_rad, q2, q3].iter().enumerate() {
                 let cur = &mut self.targets[3 * l + j];
                 *cur += (w - *cur).clamp(-max_change, max_change);
             }
@@ -124,6 +156,27 @@ mod tests {
     use super::*;
 
     #[test]
+    fn foot_trajectory_is_continuous_and_lifts_only_in_swing() {
+        let (duty, s, h) = (0.6, 0.04, 0.015);
+        let n = 10_000;
+        let mut prev = foot_offset(0.0, duty, s, h);
+        let mut top: f64 = 0.0;
+        for i in 1..=n {
+            let th = (i as f64 / n as f64).min(1.0 - 1e-12);
+            let (x, z) = foot_offset(th, duty, s, h);
+            assert!((x - prev.0).abs() < 1e-4 && (z - prev.1).abs() < 1e-4, "continuous at θ = {th}");
+            if th < duty {
+                assert_eq!(z, 0.0);
+            }
+            top = top.max(z);
+            prev = (x, z);
+        }
+        assert!((top - h).abs() < 1e-6, "clearance {top}");
+        assert!((foot_offset(0.0, duty, s, h).0 - s / 2.0).abs() < 1e-12);
+        assert!((foot_offset(duty, duty, s, h).0 + s / 2.0).abs() < 1e-12);
+    }
+
+    #[test]
     fn trot_phases_and_ramp() {
         let p = SimParams { speed_trim_gain: 0.0, heading_trim_gain: 0.0, ..SimParams::default() };
         let mut g = Gait::new(&p);
@@ -133,16 +186,20 @@ mod tests {
             t += dt;
             g.step(&p, t, dt, 1.0, 1.0, TrunkFeedback::default());
         }
-        assert!(g.targets().iter().all(|v| v.abs() < 1e-12), "standing still before the ramp");
+        assert!(g.targets().iter().all(|v| v.abs() < 1e-9), "standing still before the ramp");
+        let mut knee_range = [f64::MAX, f64::MIN];
         for _ in 0..3000 {
             t += dt;
             g.step(&p, t, dt, 1.0, 1.0, TrunkFeedback::default());
             let tg = g.targets();
-            // diagonal partners equal, lateral neighbours opposite
-            assert!((tg[1] - tg[10]).abs() < 1e-12 && (tg[4] - tg[7]).abs() < 1e-12);
-            assert!((tg[1] + tg[7]).abs() < 1e-9 && (tg[2] + tg[8]).abs() < 1e-9);
+            // diagonal partners equal (FR = HL, HR = FL)
+            assert!((tg[1] - tg[10]).abs() < 1e-9 && (tg[4] - tg[7]).abs() < 1e-9);
+            assert!((tg[2] - tg[11]).abs() < 1e-9 && (tg[5] - tg[8]).abs() < 1e-9);
+            knee_range = [knee_range[0].min(tg[2]), knee_range[1].max(tg[2])];
         }
-        let amp = g.targets()[1].hypot(g.targets()[2] * p.hip2_amplitude_rad / p.knee_amplitude_rad);
-        assert!((amp - p.hip2_amplitude_rad).abs() < 1e-6, "full amplitude after the ramp: {amp}");
+        // The knee only bends (swing), never straightens past the nominal pose by much.
+        assert!(knee_range[1] > 0.1, "knee flexes in swing: {knee_range:?}");
+        assert!(g.leg_phase(0) != g.leg_phase(1));
+        assert!(((g.leg_phase(0) - g.leg_phase(1)).rem_euclid(1.0) - 0.5).abs() < 1e-9);
     }
 }

@@ -82,9 +82,12 @@ pub struct LegSnapshot {
     pub link_com: [[f64; 3]; 3],
     /// Masses of hip link, femur, tibia, kg.
     pub link_mass: [f64; 3],
-    /// The foot sensor's point (foot centre) and the force it transmits to the tibia, N.
-    pub sensor_point: [f64; 3],
-    pub sensor_force: [f64; 3],
+    /// Centre of the foot sphere, m.
+    pub foot_centre: [f64; 3],
+    /// Point of the foot sphere touching the ground (centre − radius · ground normal), m.
+    pub contact_point: [f64; 3],
+    /// The ground's whole contact force on the foot (normal + friction, the GRF readout), N.
+    pub foot_force: [f64; 3],
     /// The last step's torque readout of hip1, hip2, knee (on the child, about +axis), N·m.
     pub torque: [f64; 3],
     /// The ground contact's normal force on the foot (pair total impulse / dt), N.
@@ -108,8 +111,6 @@ pub struct Diagnostics {
     pub recorded_steps: usize,
     /// Total robot mass with payload, kg.
     pub mass_kg: f64,
-    /// Mass above the four foot sensors, kg.
-    pub sensed_mass_kg: f64,
     /// Gravity, m/s².
     pub gravity: f64,
     /// Static-balance inputs per leg at the last step.
@@ -143,6 +144,10 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
     world.gravity = Vec3::new(0.0, 0.0, -p.gravity_m_s2 as f32);
     world.integration_parameters.dt = p.dt_s as f32;
     world.integration_parameters.num_solver_iterations = p.substeps;
+    world.integration_parameters.num_internal_pgs_iterations = p.pgs_iterations;
+    world.integration_parameters.warmstart_joints = p.warmstart_joints;
+    // A recycled contact keeps stale user-facing impulses: the GRF readout needs fresh ones.
+    world.integration_parameters.contact_recycling = false;
     let friction = c.ground_friction.unwrap_or(p.ground_friction);
     let robot = robot::build(&mut world, p, cfg.terrain, c.payload_kg, friction, CLEARANCE_M);
     let forward = Rotation::from_axis_angle(Vec3::Y, cfg.terrain.pitch_about_y() as f32) * Vec3::X;
@@ -165,11 +170,9 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
         stride_scale: Vec::with_capacity(n),
         contact_normal_z: Vec::with_capacity(n),
         mass_kg: robot.mass_kg,
-        sensed_mass_kg: robot.sensed_mass_kg,
         gravity: p.gravity_m_s2,
         ..Diagnostics::default()
     };
-    let foot_weight = p.foot_mass_kg * p.gravity_m_s2;
     let (stiff, damp) = (p.servo_stiffness_nm_per_rad as f32, p.servo_damping_nms_per_rad as f32);
     let mut window = Window::default();
     let mut contact_sum = [0.0f64; 4];
@@ -180,6 +183,7 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
         let fb = TrunkFeedback {
             forward_speed: trunk.linvel().dot(forward) as f64,
             yaw: roll_pitch_yaw(*trunk.rotation())[2],
+            yaw_rate: trunk.angvel().z as f64,
             lateral: trunk.translation().y as f64,
         };
         let (ff, vf) = schedule.at(t);
@@ -198,7 +202,7 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
         if step <= warm_steps {
             continue;
         }
-        let reading = sensors::read(&world, &robot, p.dt_s, p.substeps, foot_weight);
+        let reading = sensors::read(&world, &robot, p.dt_s, p.substeps);
         window.push(&reading);
         diag.recorded_steps += 1;
         if ground_contacts(&world, &robot, p.dt_s, &mut contact_sum) {
@@ -222,7 +226,8 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
             progress(k);
         }
     }
-    diag.snapshot = core::array::from_fn(|leg| snapshot(&world, &robot, leg, p));
+    let normal = Rotation::from_axis_angle(Vec3::Y, cfg.terrain.pitch_about_y() as f32) * Vec3::Z;
+    diag.snapshot = core::array::from_fn(|leg| snapshot(&world, &robot, leg, p, normal));
     let t_s = Array1::from_shape_fn(n, |i| i as f64 * p.sample_period_s);
     let mut ds = Dataset::new(format!("resbench simulate ({})", cfg.terrain.label()), t_s, torques, grf);
     ds.sidecar = Some(sidecar(cfg, &diag));
@@ -244,7 +249,7 @@ fn ground_contacts(world: &PhysicsWorld, robot: &Robot, dt: f64, sum: &mut [f64;
     link_contact
 }
 
-fn snapshot(world: &PhysicsWorld, robot: &Robot, leg: usize, p: &SimParams) -> LegSnapshot {
+fn snapshot(world: &PhysicsWorld, robot: &Robot, leg: usize, p: &SimParams, ground_normal: Vec3) -> LegSnapshot {
     let h = &robot.legs[leg];
     let mut s = LegSnapshot::default();
     for j in 0..3 {
@@ -259,8 +264,10 @@ fn snapshot(world: &PhysicsWorld, robot: &Robot, leg: usize, p: &SimParams) -> L
         s.link_mass[j] = b.mass() as f64;
         s.torque[j] = sensors::joint_torque(world, robot, leg, j, p.dt_s, p.substeps);
     }
-    s.sensor_point = v3(world.bodies[h.foot].translation());
-    s.sensor_force = v3(sensors::sensor_force(world, robot, leg, p.dt_s, p.substeps));
+    let centre = world.bodies[h.links[2]].position().transform_point(h.foot_local);
+    s.foot_centre = v3(centre);
+    s.contact_point = v3(centre - ground_normal * p.foot_radius_m as f32);
+    s.foot_force = v3(sensors::foot_force(world, robot, leg, p.dt_s, p.substeps));
     if let Some(pair) = world.contact_pair(robot.ground, h.foot_collider) {
         let sign = if pair.collider1 == robot.ground { 1.0 } else { -1.0 };
         s.contact_normal_force = v3(pair.total_impulse() * (sign / p.dt_s) as f32);
@@ -273,7 +280,7 @@ fn sidecar(cfg: &SimConfig, diag: &Diagnostics) -> serde_json::Value {
         "generator": "resbench simulate",
         "version": env!("CARGO_PKG_VERSION"),
         "physics": format!("rapier3d {RAPIER_VERSION} (f32, enhanced-determinism, single-threaded)"),
-        "robot": "Lilibot-like quadruped, 17 bodies, 12 ForceBased position servos, fixed-joint foot sensors",
+        "robot": "Lilibot-like quadruped, 13 bodies, 12 ForceBased position servos, sphere feet on the tibiae",
         "terrain": cfg.terrain,
         "slope_deg": cfg.terrain.degrees(),
         "samples": cfg.samples,

@@ -13,6 +13,7 @@
 pub mod conditions;
 pub mod gait;
 pub mod generate;
+pub mod kinematics;
 pub mod params;
 pub mod robot;
 pub mod sensors;

@@ -69,21 +69,22 @@ pub struct SimParams {
     /// Trot frequency (default 1.33 Hz, period 751.9 ms: not a multiple of the sample period;
     /// the lab's 1.2–1.35 Hz).
     pub gait_frequency_hz: f64,
-    /// Hip2 (flexion) amplitude at stride scale 1 (default 0.2 rad; the lab's open-loop trot).
-    pub hip2_amplitude_rad: f64,
-    /// Knee amplitude (default 0.15 rad; the lab's open-loop trot).
-    pub knee_amplitude_rad: f64,
+    /// Stance fraction of each foot's cycle, β (default 0.6, range [0.5, 0.9); estimate: a
+    /// trot with a short four-foot support phase, like the lab's open-loop trot).
+    pub duty_factor: f64,
+    /// Swing-foot clearance at mid-swing (default 0.015 m, range [0, 0.05]; estimate: 1–2 cm).
+    pub swing_height_m: f64,
     /// Constant hip1 (abduction) command (default 0 rad; the lab's trot).
     pub hip1_command_rad: f64,
     /// Time standing still before the gait starts (default 0.5 s; estimate).
     pub stand_s: f64,
     /// Amplitude ramp-in duration after standing (default 1.0 s; robot.md "Gait").
     pub ramp_s: f64,
-    /// Target forward speed of the speed trim (default 0.045 m/s; estimate, the open-loop gait's
-    /// own speed on flat ground).
+    /// Target forward speed, sets the stride S = v*·β/f (default 0.08 m/s, range [0, 0.3];
+    /// estimate: robot.md's ≈ 0.1 m/s). 0 makes the robot stand still.
     pub target_speed_m_s: f64,
-    /// Integral gain of the speed trim on the stride scale (default 0.5 (m/s)⁻¹·s⁻¹; estimate).
-    /// 0 disables the trim.
+    /// Integral gain of the speed trim on the stride scale, per relative speed error
+    /// (default 0.2 s⁻¹; estimate). 0 disables the trim.
     pub speed_trim_gain: f64,
     /// Time constant of the low-pass forward-speed estimate the trim uses (default 1.5 s; estimate).
     pub speed_trim_tau_s: f64,
@@ -94,12 +95,22 @@ pub struct SimParams {
     pub heading_trim_gain: f64,
     /// Largest left/right stride difference of the heading trim (default 0.3; estimate).
     pub heading_trim_max: f64,
+    /// Yaw-rate term of the heading error, e = ψ + y/0.5 m + k_ω·ω (default 0.5 s; estimate:
+    /// damps the heading loop).
+    pub yaw_rate_gain_s: f64,
 
     // ── integrator and sampling ─────────────────────────────────────────────
     /// Physics time step (default 0.001 s; the verified recipe: 5 ms collapses).
     pub dt_s: f64,
     /// rapier sub-steps per step, `num_solver_iterations` (default 4; the verified recipe).
     pub substeps: usize,
+    /// PGS iterations per sub-step, `num_internal_pgs_iterations` (default 2, range [1, 16];
+    /// rapier's default 1 leaves the 5-link joint chains visibly unconverged).
+    pub pgs_iterations: usize,
+    /// Warm-start the joint impulses from the previous step, `warmstart_joints` (default true;
+    /// rapier's default false restarts every sub-step from zero, which leaves the light links'
+    /// joint forces unconverged).
+    pub warmstart_joints: bool,
     /// Dataset sample period (default 0.05 s; CoppeliaSim's default simulation step).
     pub sample_period_s: f64,
     /// Simulated time dropped before recording, standing and ramp included (default 3.0 s,
@@ -133,20 +144,23 @@ impl Default for SimParams {
             servo_max_speed_rad_s: 4.8,
             servo_stiffness_nm_per_rad: 20.0,
             servo_damping_nms_per_rad: 0.1,
-            gait_frequency_hz: 1.33,
-            hip2_amplitude_rad: 0.2,
-            knee_amplitude_rad: 0.15,
+            gait_frequency_hz: 1.9,
+            duty_factor: 0.5,
+            swing_height_m: 0.015,
             hip1_command_rad: 0.0,
             stand_s: 0.5,
             ramp_s: 1.0,
-            target_speed_m_s: 0.045,
-            speed_trim_gain: 0.5,
+            target_speed_m_s: 0.08,
+            speed_trim_gain: 0.2,
             speed_trim_tau_s: 1.5,
             stride_scale_range: [0.7, 1.3],
-            heading_trim_gain: 0.5,
+            heading_trim_gain: 1.0,
             heading_trim_max: 0.3,
+            yaw_rate_gain_s: 0.5,
             dt_s: 0.001,
             substeps: 4,
+            pgs_iterations: 2,
+            warmstart_joints: true,
             sample_period_s: 0.05,
             warmup_s: 3.0,
             gravity_m_s2: 9.81,
@@ -200,8 +214,7 @@ impl SimParams {
         for (name, v) in [
             ("servo_damping_nms_per_rad", self.servo_damping_nms_per_rad),
             ("hip_lateral_offset_m", self.hip_lateral_offset_m),
-            ("hip2_amplitude_rad", self.hip2_amplitude_rad),
-            ("knee_amplitude_rad", self.knee_amplitude_rad),
+            ("yaw_rate_gain_s", self.yaw_rate_gain_s),
             ("stand_s", self.stand_s),
             ("ramp_s", self.ramp_s),
             ("target_speed_m_s", self.target_speed_m_s),
@@ -215,8 +228,9 @@ impl SimParams {
         check::in_range("ground_friction", self.ground_friction, 0.0, 10.0)?;
         check::in_range("nominal_femur_angle_rad", self.nominal_femur_angle_rad, -1.2, 1.2)?;
         check::in_range("hip1_command_rad", self.hip1_command_rad, -0.5, 0.5)?;
-        check::in_range("hip2_amplitude_rad", self.hip2_amplitude_rad, 0.0, 1.0)?;
-        check::in_range("knee_amplitude_rad", self.knee_amplitude_rad, 0.0, 1.2)?;
+        check::in_range("duty_factor", self.duty_factor, 0.5, 0.9)?;
+        check::in_range("swing_height_m", self.swing_height_m, 0.0, 0.05)?;
+        check::in_range("target_speed_m_s", self.target_speed_m_s, 0.0, 0.3)?;
         if self.link_radius_m > self.foot_radius_m {
             return Err(Error::param("link_radius_m", self.link_radius_m, "a radius ≤ foot_radius_m (only feet may reach the ground)"));
         }
@@ -230,6 +244,9 @@ impl SimParams {
         check::in_range("dt_s", self.dt_s, 1e-5, 0.002)?;
         if self.substeps == 0 || self.substeps > 64 {
             return Err(Error::param("substeps", self.substeps, "an integer in [1, 64]"));
+        }
+        if self.pgs_iterations == 0 || self.pgs_iterations > 16 {
+            return Err(Error::param("pgs_iterations", self.pgs_iterations, "an integer in [1, 16]"));
         }
         check::in_range("sample_period_s", self.sample_period_s, self.dt_s, 10.0)?;
         let ratio = self.sample_period_s / self.dt_s;

@@ -1,8 +1,13 @@
 //! The Lilibot-like robot as rapier bodies and joints (robot.md "Lilibot" and "rapier3d 0.36").
 //!
-//! 17 bodies: the trunk box and, per leg, hip link, femur, tibia, foot sphere. Per leg three
-//! revolute impulse joints with ForceBased position motors (hip1 about the trunk's x axis,
-//! hip2 and knee about its y axis) and one fixed tibia–foot joint, the force sensor.
+//! 13 bodies: the trunk box and, per leg, hip link, femur and tibia; the foot sphere is a second
+//! collider of the tibia body (its mass adds to the tibia's). Per leg three revolute impulse
+//! joints with ForceBased position motors (hip1 about the trunk's x axis, hip2 and knee about
+//! its y axis). The GRF is read from the foot's ground contact (sensors.rs): a separate foot
+//! body on a fixed "sensor" joint was tried first, but its joint impulses did not balance the
+//! contact forces horizontally (the 0.01 kg foot body, sign and offset errors of ≈ 0.7 N), and
+//! the static torque check against them failed by up to 36 %; against the contact forces the
+//! servo torques agree with statics within ≈ 2 % (tests/sim_physics.rs).
 //!
 //! Geometry in the robot frame (x forward, y left, z up; leg l has hip1 at (±hip_x, ±hip_y, 0)
 //! from the trunk centre): hip2 = hip1 + (0, ±hip_lateral_offset, −hip_offset) (outward); knee = hip2 + L₁ (sin α, 0, −cos α)
@@ -33,13 +38,11 @@ pub const LEG_SIGNS: [(f32, f32); 4] = [(1.0, -1.0), (-1.0, -1.0), (1.0, 1.0), (
 pub struct LegHandles {
     /// Hip link, femur, tibia (the three bodies moved by hip1, hip2 and knee).
     pub links: [RigidBodyHandle; 3],
-    /// The foot sphere (below the sensor).
-    pub foot: RigidBodyHandle,
     /// hip1, hip2, knee joints (parent = the proximal body, child = the link itself).
     pub joints: [ImpulseJointHandle; 3],
-    /// The tibia–foot fixed joint (body 1 = tibia, body 2 = foot).
-    pub sensor: ImpulseJointHandle,
-    /// The foot's collider.
+    /// The foot sphere's centre in the tibia body's frame, m.
+    pub foot_local: Vec3,
+    /// The foot's collider (on the tibia body).
     pub foot_collider: ColliderHandle,
 }
 
@@ -56,8 +59,6 @@ pub struct Robot {
     pub ground: ColliderHandle,
     /// Total mass including payload, kg.
     pub mass_kg: f64,
-    /// Mass carried by the four foot sensors (everything but the feet), kg.
-    pub sensed_mass_kg: f64,
 }
 
 /// Nominal (joint angles 0) positions in the robot frame, relative to hip1: hip2, knee, foot;
@@ -135,7 +136,6 @@ pub fn build(world: &mut PhysicsWorld, p: &SimParams, terrain: Terrain, payload_
         let shin = foot - knee;
         let shin_end = shin * (1.0 - p.foot_radius_m as f32 / shin.length());
         link_colliders.push(world.insert_collider(link(ColliderBuilder::capsule_from_endpoints(Vec3::ZERO, shin_end, r), p.tibia_mass_kg), Some(tibia_b)));
-        let foot_b = body_at(world, trunk_at + hip1_at + foot);
         let foot_collider = world.insert_collider(
             ColliderBuilder::ball(p.foot_radius_m as f32)
                 .mass(p.foot_mass_kg as f32)
@@ -143,19 +143,15 @@ pub fn build(world: &mut PhysicsWorld, p: &SimParams, terrain: Terrain, payload_
                 .friction_combine_rule(CoefficientCombineRule::Min)
                 .restitution(0.0)
                 .collision_groups(InteractionGroups::new(FEET, GROUND, InteractionTestMode::And))
-                .solver_groups(InteractionGroups::new(FEET, GROUND, InteractionTestMode::And)),
-            Some(foot_b),
+                .solver_groups(InteractionGroups::new(FEET, GROUND, InteractionTestMode::And))
+                .translation(foot - knee),
+            Some(tibia_b),
         );
         let j1 = world.insert_impulse_joint(trunk, hip_b, motor(Vec3::X, hip1_at));
         let j2 = world.insert_impulse_joint(hip_b, femur_b, motor(Vec3::Y, hip2));
         let j3 = world.insert_impulse_joint(femur_b, tibia_b, motor(Vec3::Y, knee - hip2));
-        let sensor = world.insert_impulse_joint(
-            tibia_b,
-            foot_b,
-            FixedJointBuilder::new().local_anchor1(foot - knee).local_anchor2(Vec3::ZERO).contacts_enabled(false),
-        );
-        LegHandles { links: [hip_b, femur_b, tibia_b], foot: foot_b, joints: [j1, j2, j3], sensor, foot_collider }
+        LegHandles { links: [hip_b, femur_b, tibia_b], joints: [j1, j2, j3], foot_local: foot - knee, foot_collider }
     });
     let mass_kg = p.robot_mass_kg() + payload_kg;
-    Robot { trunk, legs, link_colliders, ground, mass_kg, sensed_mass_kg: mass_kg - 4.0 * p.foot_mass_kg }
+    Robot { trunk, legs, link_colliders, ground, mass_kg }
 }

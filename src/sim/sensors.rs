@@ -6,15 +6,18 @@
 //!   the sub-step length, τ = impulse · substeps / dt, signed as the torque the servo applies to
 //!   the child link about the joint's +axis. No joint limits are set, so the motor is the only
 //!   torque about the axis (what CoppeliaSim's `getJointForce` reports).
-//! - Vertical GRF (`sensor_joint`): the force the tibia–foot fixed joint transmits to the tibia,
-//!   F = impulses[0..3] · substeps / dt in joint frame 1, rotated to the world; its z component,
-//!   plus the foot's own weight m_foot·g (the sensor tared with the foot in the air), so in
-//!   statics it equals the ground's vertical push, friction included (as CoppeliaSim's force
-//!   sensor, not the normal force alone: robot.md "Vertical GRF on a slope").
+//! - Vertical GRF (`contact`): the world-z component of the ground's whole contact force on the
+//!   foot, normal plus friction, F = (Σ n·λₙ + Σ λₜ) / dt. rapier accumulates the normal impulse
+//!   over the sub-steps (`ContactPair::total_impulse`), exact; the friction impulse is the last
+//!   sub-step's (`warmstart_tangent_world`, on collider 1, one per manifold) × substeps; contact
+//!   recycling is off so that these are fresh every step. On flat ground friction
+//!   has no vertical part; on a slope the normal alone would sum to m·g·cos²θ and only normal
+//!   + friction balances m·g (robot.md "Vertical GRF on a slope"), as CoppeliaSim's tibia–foot
+//!   force sensor measures in statics (it differs from the contact force by the foot's own
+//!   weight and inertia, which the 0.01 kg foot makes ≲ 0.1 N).
 //! - Window: `mean` averages the per-step values over the sample window (the steps after the
-//!   previous sample up to this one); `instant` takes the last step's value. A window mean of
-//!   the GRF that is negative (the swing foot's inertia, |·| ≲ 0.1 N) is clipped to 0: the
-//!   schema requires GRF ≥ 0.
+//!   previous sample up to this one); `instant` takes the last step's value. A (rare) negative
+//!   window mean of the GRF is clipped to 0: the schema requires GRF ≥ 0.
 
 use rapier3d::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -24,12 +27,10 @@ use super::robot::Robot;
 /// Name of the torque readout, for the sidecar.
 pub const TORQUE_READOUT: &str = "motor_impulse: ForceBased motor impulse of the last sub-step × substeps / dt, torque on the child link about +axis";
 /// Name of the GRF readout, for the sidecar.
-pub const GRF_READOUT: &str = "sensor_joint: vertical (world z) force through the tibia–foot fixed joint (normal + friction) + foot weight (tared)";
+pub const GRF_READOUT: &str = "contact: world-z component of the ground's contact force on the foot, normal (total impulse / dt) + friction (last sub-step's impulse × substeps / dt)";
 
 /// Sign that turns rapier's motor impulse into the torque on the child about +axis.
 const MOTOR_SIGN: f64 = -1.0;
-/// Sign that turns the fixed joint's impulse into the force on the tibia.
-const SENSOR_SIGN: f64 = 1.0;
 
 /// How a sample summarises its window.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
@@ -51,14 +52,17 @@ pub struct Reading {
     pub grf: [f64; 4],
 }
 
-/// The world-frame force (N) the foot sensor joint of `leg` transmits to the tibia.
-pub fn sensor_force(world: &PhysicsWorld, robot: &Robot, leg: usize, dt: f64, substeps: usize) -> Vec3 {
-    let h = robot.legs[leg].sensor;
-    let Some(j) = world.impulse_joints.get(h) else { return Vec3::ZERO };
-    let local = Vec3::new(j.impulses[0], j.impulses[1], j.impulses[2]);
-    let tibia = &world.bodies[j.body1()];
-    let rot = *tibia.rotation() * j.data.local_frame1.rotation;
-    rot * local * (SENSOR_SIGN * substeps as f64 / dt) as f32
+/// The world-frame force (N) of the ground on the foot of `leg` (normal + friction), zero when
+/// the foot is in the air.
+pub fn foot_force(world: &PhysicsWorld, robot: &Robot, leg: usize, dt: f64, substeps: usize) -> Vec3 {
+    let Some(pair) = world.contact_pair(robot.ground, robot.legs[leg].foot_collider) else { return Vec3::ZERO };
+    // Both impulses act on collider 1; the foot is collider 2 unless the pair is stored the other way.
+    let sign = if pair.collider1 == robot.ground { -1.0f32 } else { 1.0 };
+    // rapier's default (simplified) friction model solves one friction impulse per manifold and
+    // writes the same world vector to each of its points: count it once per manifold.
+    let friction: Vec3 = pair.solver_manifolds().iter().filter_map(|m| m.points.first()).map(|pt| pt.data.warmstart_tangent_world).sum();
+    // total_impulse() is the impulse pushing the colliders apart along the normal from 1 to 2.
+    (pair.total_impulse() * (-sign) + friction * (sign * substeps as f32)) / dt as f32
 }
 
 /// The torque (N·m) the servo of leg `leg`, joint `joint` applies to its child link.
@@ -71,13 +75,13 @@ pub fn joint_torque(world: &PhysicsWorld, robot: &Robot, leg: usize, joint: usiz
 }
 
 /// Read all 16 channels after a physics step.
-pub fn read(world: &PhysicsWorld, robot: &Robot, dt: f64, substeps: usize, foot_weight_n: f64) -> Reading {
+pub fn read(world: &PhysicsWorld, robot: &Robot, dt: f64, substeps: usize) -> Reading {
     let mut r = Reading::default();
     for leg in 0..4 {
         for joint in 0..3 {
             r.torque[3 * leg + joint] = joint_torque(world, robot, leg, joint, dt, substeps);
         }
-        r.grf[leg] = sensor_force(world, robot, leg, dt, substeps).z as f64 + foot_weight_n;
+        r.grf[leg] = foot_force(world, robot, leg, dt, substeps).z as f64;
     }
     r
 }
