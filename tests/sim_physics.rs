@@ -17,7 +17,11 @@ fn flat_run() -> &'static (SimConfig, Dataset, Diagnostics) {
 }
 
 fn standing(terrain: Terrain) -> (SimConfig, Dataset, Diagnostics) {
-    let mut cfg = SimConfig::new(terrain, 60, 1);
+    // Read at rest: 0.5 s after the 3 s warm-up on flat ground; on a slope the robot settles
+    // (the feet creep into place) for 3 s more. Later, on flat ground, internal friction
+    // slowly builds up until a foot slips, and a slipping foot's friction readout is not static.
+    let n = if terrain == Terrain::Flat { 10 } else { 60 };
+    let mut cfg = SimConfig::new(terrain, n, 1);
     cfg.params.target_speed_m_s = 0.0;
     cfg.params.swing_height_m = 0.0;
     let (ds, d) = generate_with_diagnostics(&cfg, |_| {}).unwrap();
@@ -73,7 +77,6 @@ fn upright_and_walking_on_flat_ground() {
 }
 
 #[test]
-#[ignore = "known defect: the simulated gait's GRFs are not a clean trot yet (diagonal r ≈ 0.06, see the sim report)"]
 fn trot_pattern() {
     let (_, ds, d) = flat_run();
     let g: Vec<Vec<f64>> = (0..4).map(|l| col(ds, l)).collect();
@@ -108,17 +111,22 @@ fn vertical_forces_balance_weight_and_torques_within_servo_limit() {
 #[test]
 fn standing_still_grfs_balance_gravity() {
     for terrain in [Terrain::Flat, Terrain::DOWNHILL] {
-        let (cfg, ds, d) = standing(terrain);
+        let (_, ds, d) = standing(terrain);
         let g = d.gravity;
         // GRFs: the four vertical forces carry the whole robot, and each matches the foot's contact.
         let total: f64 = ds.grf.row(ds.len() - 1).sum();
         assert!((total / (d.mass_kg * g) - 1.0).abs() < 0.03, "{terrain:?}: ΣGRF {total} vs m·g");
+        // The horizontal (friction) forces of a robot at rest cancel.
+        for axis in 0..2 {
+            let sum: f64 = d.snapshot.iter().map(|s| s.foot_force[axis]).sum();
+            // 2 % of m·g: the friction part of the readout is the last sub-step's impulse × substeps.
+            assert!(sum.abs() < 0.02 * d.mass_kg * g, "{terrain:?}: Σ horizontal force[{axis}] = {sum} N");
+        }
         for (l, s) in d.snapshot.iter().enumerate() {
             if terrain == Terrain::Flat {
-                // On flat ground the contact normal is vertical: sensor (tared) = contact normal force.
-                let sensor = s.sensor_force[2] + cfg.params.foot_mass_kg * g;
-                let contact = s.contact_normal_force[2].abs();
-                assert!((sensor - contact).abs() < 0.1 + 0.03 * contact, "leg {l}: sensor {sensor} vs contact {contact}");
+                // On flat ground friction is horizontal: the GRF readout is the contact normal force.
+                let (grf, normal) = (s.foot_force[2], s.contact_normal_force[2]);
+                assert!((grf - normal).abs() < 1e-3 + 1e-3 * normal, "leg {l}: GRF {grf} vs contact normal {normal}");
             }
         }
         if terrain == Terrain::DOWNHILL {
@@ -129,33 +137,31 @@ fn standing_still_grfs_balance_gravity() {
 }
 
 #[test]
-#[ignore = "known defect: hip2 torque readout disagrees with statics by up to 36 % (HR); knee and hip1 agree"]
 fn standing_still_torques_match_statics() {
     for terrain in [Terrain::Flat, Terrain::DOWNHILL] {
-        let (cfg, ds, d) = standing(terrain);
+        let (_, ds, d) = standing(terrain);
         let g = d.gravity;
         // GRFs: the four vertical forces carry the whole robot, and each matches the foot's contact.
         let total: f64 = ds.grf.row(ds.len() - 1).sum();
         assert!((total / (d.mass_kg * g) - 1.0).abs() < 0.03, "{terrain:?}: ΣGRF {total} vs m·g");
         for (l, s) in d.snapshot.iter().enumerate() {
-            // Statics of everything distal to each joint: gravity on the links and the sensor's force.
+            // Statics of everything distal to each joint: gravity on the links (the tibia's includes
+            // the foot) and the ground's force at the contact point.
             for j in 0..3 {
                 let p = s.joint_point[j];
-                let mut m = cross(sub(s.sensor_point, p), s.sensor_force);
+                let mut m = cross(sub(s.contact_point, p), s.foot_force);
                 for i in j..3 {
                     let w = cross(sub(s.link_com[i], p), [0.0, 0.0, -s.link_mass[i] * g]);
                     m = [m[0] + w[0], m[1] + w[1], m[2] + w[2]];
                 }
                 let expected = -dot(s.joint_axis[j], m);
                 let got = s.torque[j];
-                // 6 %: the solver's joint impulses are not fully converged (one PGS iteration per sub-step).
-                assert!((got - expected).abs() < 0.02 + 0.06 * expected.abs(), "{terrain:?} leg {l} joint {j}: torque {got} vs statics {expected}");
+                assert!((got - expected).abs() < 0.01 + 0.03 * expected.abs(), "{terrain:?} leg {l} joint {j}: torque {got} vs statics {expected}");
             }
             if terrain == Terrain::Flat {
-                // On flat ground the contact normal is vertical: sensor (tared) = contact normal force.
-                let sensor = s.sensor_force[2] + cfg.params.foot_mass_kg * g;
-                let contact = s.contact_normal_force[2].abs();
-                assert!((sensor - contact).abs() < 0.1 + 0.03 * contact, "leg {l}: sensor {sensor} vs contact {contact}");
+                // On flat ground friction is horizontal: the GRF readout is the contact normal force.
+                let (grf, normal) = (s.foot_force[2], s.contact_normal_force[2]);
+                assert!((grf - normal).abs() < 1e-3 + 1e-3 * normal, "leg {l}: GRF {grf} vs contact normal {normal}");
             }
         }
         if terrain == Terrain::DOWNHILL {
@@ -178,12 +184,21 @@ fn same_seed_gives_identical_csv() {
 }
 
 #[test]
-#[ignore = "known defect: the open-loop trot falls over on ±5° slopes (see the sim report)"]
 fn walking_on_slopes_stays_upright_and_loads_the_downhill_legs() {
     for terrain in [Terrain::DOWNHILL, Terrain::UPHILL] {
         let cfg = SimConfig::new(terrain, 300, 3);
         let (ds, d) = generate_with_diagnostics(&cfg, |_| {}).unwrap();
         assert_eq!(d.link_contact_steps, 0, "{terrain:?}: fell");
+        // Upright relative to the slope (the trunk starts square to it: pitch = −slope).
+        let slope = terrain.radians();
+        for (k, r) in d.trunk_rpy.iter().enumerate() {
+            assert!(r[0].abs() < 15f64.to_radians() && (r[1] + slope).abs() < 15f64.to_radians(), "{terrain:?} sample {k}: roll/pitch {r:?}");
+        }
+        // Walking up or down the slope at about the set speed.
+        let (a, b) = (d.trunk_pos[0], d.trunk_pos[d.trunk_pos.len() - 1]);
+        let along = (b[0] - a[0]) * slope.cos() + (b[2] - a[2]) * slope.sin();
+        let v = along / ((d.trunk_pos.len() - 1) as f64 * cfg.params.sample_period_s);
+        assert!(v > 0.5 * cfg.params.target_speed_m_s && v < 1.5 * cfg.params.target_speed_m_s, "{terrain:?}: speed {v} m/s");
         let n = whole_cycles(&cfg, ds.len());
         let mean: f64 = (0..n).map(|i| ds.grf.row(i).sum()).sum::<f64>() / n as f64;
         assert!((mean / (d.mass_kg * d.gravity) - 1.0).abs() < 0.03);

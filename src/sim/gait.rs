@@ -19,7 +19,10 @@
 //! hip2 brings the foot forward with zero velocity at lift-off and touch-down (the cycloid).
 //! Every target is slew-limited to the servo's no-load speed.
 //!
-//! Trims (documented controller, slower than the 0.75 s gait cycle):
+//! Trims (documented controller, slower than the 0.53 s gait cycle):
+//! - pitch: the trunk pitch low-passed with τ_p = 0.5 s, p̄, shifts every foot target forward by
+//!   Δx = k_p · h · sin p̄ (nose down → feet forward), so that on a slope the legs stand closer
+//!   to the vertical and the trunk does not pitch into the slope; k_p = `pitch_compensation`.
 //! - speed: v̄ is the forward trunk speed (along the ground's walking direction) low-passed with
 //!   time constant τ; after the ramp the stride scale s integrates ṡ = k_v (v* − v̄) / v*,
 //!   clamped to `stride_scale_range`.
@@ -36,6 +39,9 @@ use super::params::SimParams;
 /// Lateral distance that gives a heading correction of 1 rad, m.
 pub const LATERAL_TRIM_M: f64 = 0.5;
 
+/// Time constant of the low-passed pitch of the pitch trim, s.
+pub const PITCH_TAU_S: f64 = 0.5;
+
 /// Phase offsets of the legs in data order FR, HR, FL, HL, in cycles.
 pub const LEG_PHASE: [f64; 4] = [0.0, 0.5, 0.5, 0.0];
 
@@ -50,6 +56,8 @@ pub struct TrunkFeedback {
     pub yaw_rate: f64,
     /// Lateral (world y) position, m.
     pub lateral: f64,
+    /// Trunk pitch (nose down positive, ZYX), rad.
+    pub pitch: f64,
 }
 
 /// The foot target of a leg at phase θ (cycles, in [0, 1)) relative to its nominal point:
@@ -70,6 +78,7 @@ pub struct Gait {
     geom: LegGeometry,
     phase: f64,
     speed_lp: f64,
+    pitch_lp: f64,
     stride: f64,
     diff: f64,
     targets: [f64; 12],
@@ -82,7 +91,7 @@ impl Gait {
         for l in 0..4 {
             targets[3 * l] = p.hip1_command_rad;
         }
-        Gait { geom: LegGeometry::new(p), phase: 0.0, speed_lp: 0.0, stride: 1.0, diff: 0.0, targets }
+        Gait { geom: LegGeometry::new(p), phase: 0.0, speed_lp: 0.0, pitch_lp: 0.0, stride: 1.0, diff: 0.0, targets }
     }
 
     /// Current joint targets, data order (leg-major: FR h1, h2, k, HR …), rad.
@@ -127,6 +136,7 @@ impl Gait {
         }
         let target = p.target_speed_m_s * speed_factor;
         self.speed_lp += (fb.forward_speed - self.speed_lp) * (dt / p.speed_trim_tau_s).min(1.0);
+        self.pitch_lp += (fb.pitch - self.pitch_lp) * (dt / PITCH_TAU_S).min(1.0);
         if a >= 1.0 {
             if target > 0.0 {
                 let [lo, hi] = p.stride_scale_range;
@@ -138,11 +148,12 @@ impl Gait {
         let base = a * self.stride * target / f * p.duty_factor;
         let height = a * p.swing_height_m;
         let depth = self.geom.depth();
+        let shift = p.pitch_compensation * depth * self.pitch_lp.sin();
         let max_change = p.servo_max_speed_rad_s * dt;
         for l in 0..4 {
             let side = if l >= 2 { 1.0 + self.diff } else { 1.0 - self.diff };
             let (x, z) = foot_offset(self.leg_phase(l), p.duty_factor, base * side, height);
-            let (q2, q3) = self.geom.inverse(x, -depth + z);
+            let (q2, q3) = self.geom.inverse(x + shift, -depth + z);
             for (j, w) in [p.hip1_command_rad, q2, q3].iter().enumerate() {
                 let cur = &mut self.targets[3 * l + j];
                 *cur += (w - *cur).clamp(-max_change, max_change);

@@ -180,9 +180,11 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
     for step in 1..=total_steps {
         let t = step as f64 * p.dt_s;
         let trunk = &world.bodies[robot.trunk];
+        let rpy = roll_pitch_yaw(*trunk.rotation());
         let fb = TrunkFeedback {
             forward_speed: trunk.linvel().dot(forward) as f64,
-            yaw: roll_pitch_yaw(*trunk.rotation())[2],
+            yaw: rpy[2],
+            pitch: rpy[1],
             yaw_rate: trunk.angvel().z as f64,
             lateral: trunk.translation().y as f64,
         };
