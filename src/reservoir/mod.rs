@@ -9,6 +9,7 @@
 //! Adding a variant: one file here with `XParams` (serde, `deny_unknown_fields`, defaults,
 //! `validate`) and a type implementing [`Reservoir`], plus one line in [`registry::REGISTRY`].
 
+pub mod esn;
 pub mod identity;
 pub mod params;
 pub mod registry;

@@ -16,6 +16,7 @@ pub struct ModelSpec {
 /// Every registered variant.
 pub static REGISTRY: &[ModelSpec] = &[
     super::identity::SPEC,
+    super::esn::SPEC,
 ];
 
 /// The spec of a registered model.

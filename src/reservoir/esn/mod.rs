@@ -1,0 +1,197 @@
+//! `esn`: the leaky-integrator tanh Echo State Network (Jaeger 2001; the 100-unit ESN the paper
+//! compares with, its reference [21]), with ReservoirPy's hyperparameter names.
+//!
+//! ```text
+//! x(t) = (1 − lr)·x(t−1) + lr·tanh( W_in·[1; u(t)] + W·x(t−1) ),   x(−1) = 0
+//! state handed to the readout: x(t), or [x(t); u(t)] with `include_input`
+//! ```
+//!
+//! u(t) are the torques encoded with [`Encoding::UNIT`] ([−1, 1], 0 N·m ↦ 0). W is sparse
+//! (N(0, 1) entries, density `rc_connectivity`) rescaled so that its largest |eigenvalue|, from
+//! LAPACK, equals `sr`; W_in = [bias | inputs] has ±`bias` / ±`input_scaling` entries with
+//! density `input_connectivity` ([`weights`]). For sr < 1 and tanh's slope ≤ 1 the network
+//! forgets its initial state (echo state property); the first `washout` states are transients.
+//!
+//! **Hyperparameters of [21] are not published.** The defaults here are ReservoirPy's (and
+//! sr = 0.9); the values used in the tables are chosen by the harness's validation-split search
+//! (the same search and budget every model gets), not tuned by hand on the test set.
+//!
+//! Cost per step: `W.work() + W_in.work()` multiply-adds (dense: all entries; CSR: the non-zeros,
+//! see [`matrix`] for the storage rule) plus `units` for the leak, and `units` tanh evaluations.
+//! `Run::ops.multiply_adds` counts exactly these multiply-adds. The step loop allocates nothing:
+//! the state row t − 1 is read from, and row t written into, the output matrix itself.
+
+pub mod matrix;
+pub mod params;
+pub mod weights;
+
+use ndarray::{Array2, ArrayView1, ArrayView2};
+
+pub use matrix::{Kernel, Matrix};
+pub use params::{EsnParams, Storage};
+
+use super::{check_inputs, params as pmap, ModelSpec, Ops, ParamMap, Reservoir, Run};
+use crate::data::channels::N_TORQUES;
+use crate::data::encoding::Encoding;
+use crate::error::{Error, Result};
+
+/// A built ESN: immutable weights; the dynamic state lives inside `run`.
+#[derive(Debug, Clone)]
+pub struct Esn {
+    units: usize,
+    inputs: usize,
+    lr: f64,
+    washout: usize,
+    include_input: bool,
+    /// W (units × units).
+    w: Matrix,
+    /// [bias | W_in] (units × (1 + inputs)).
+    w_in: Matrix,
+    kernel: Kernel,
+}
+
+impl Esn {
+    /// Draw the weights for `inputs` channels from `seed`'s weight stream (validates `p`).
+    pub fn new(p: &EsnParams, inputs: usize, seed: u64) -> Result<Esn> {
+        p.validate()?;
+        let w = weights::recurrent(p, seed)?;
+        let w_in = weights::input(p, inputs, seed);
+        Esn::from_matrices(w.view(), w_in.view(), p.lr, p.washout, p.include_input, p.storage)
+    }
+
+    /// From given matrices: `w` (units × units) and `w_in` = [bias | inputs]
+    /// (units × (1 + inputs)), used as they are (no rescaling).
+    pub fn from_matrices(
+        w: ArrayView2<f64>,
+        w_in: ArrayView2<f64>,
+        lr: f64,
+        washout: usize,
+        include_input: bool,
+        storage: Storage,
+    ) -> Result<Esn> {
+        let units = w.nrows();
+        if units == 0 || w.ncols() != units {
+            return Err(Error::param("W", format!("{:?}", w.dim()), "a non-empty square matrix"));
+        }
+        if w_in.nrows() != units || w_in.ncols() == 0 {
+            return Err(Error::param(
+                "W_in",
+                format!("{:?}", w_in.dim()),
+                &format!("{units} rows (one per unit) and 1 + inputs columns"),
+            ));
+        }
+        if !(lr > 0.0 && lr <= 1.0) {
+            return Err(Error::param("lr", lr, "a number in (0, 1]"));
+        }
+        if w.iter().chain(w_in.iter()).any(|v| !v.is_finite()) {
+            return Err(Error::param("W, W_in", "a non-finite entry", "finite weights"));
+        }
+        Ok(Esn {
+            units,
+            inputs: w_in.ncols() - 1,
+            lr,
+            washout,
+            include_input,
+            w: Matrix::from_dense(w, storage),
+            w_in: Matrix::from_dense(w_in, storage),
+            kernel: Kernel::detect(),
+        })
+    }
+
+    /// The recurrent matrix as stored.
+    pub fn recurrent(&self) -> &Matrix {
+        &self.w
+    }
+
+    /// The input matrix [bias | W_in] as stored.
+    pub fn input_matrix(&self) -> &Matrix {
+        &self.w_in
+    }
+
+    /// Run from a given initial state x(−1) = `state0` (length `units`) instead of 0: for the
+    /// echo-state-property test and for warm starts.
+    pub fn run_from(&self, inputs: ArrayView2<f64>, state0: ArrayView1<f64>) -> Result<Run> {
+        check_inputs(self, inputs)?;
+        if state0.len() != self.units {
+            return Err(Error::param("state0", format!("length {}", state0.len()), &format!("length {} (units)", self.units)));
+        }
+        if let Some(((r, c), v)) = inputs.indexed_iter().find(|(_, v)| !v.is_finite()) {
+            return Err(Error::param(
+                "inputs",
+                format!("{v} at sample {r}, channel {c}"),
+                "finite encoded inputs",
+            ));
+        }
+        let n = inputs.nrows();
+        let (units, d) = (self.units, self.state_dim());
+        let mut states = Array2::<f64>::zeros((n, d));
+        let x0: Vec<f64> = state0.iter().copied().collect();
+        let mut aug = vec![0.0; 1 + self.inputs];
+        aug[0] = 1.0;
+        let mut pre = vec![0.0; units];
+        let (lr, keep) = (self.lr, 1.0 - self.lr);
+        let buf = states.as_slice_mut().expect("fresh array is in standard layout");
+        for (t, u) in inputs.rows().into_iter().enumerate() {
+            for (a, &v) in aug[1..].iter_mut().zip(u.iter()) {
+                *a = v;
+            }
+            pre.fill(0.0);
+            self.w_in.mul_add_to(&aug, &mut pre, self.kernel);
+            let (done, rest) = buf.split_at_mut(t * d);
+            let prev: &[f64] = if t == 0 { &x0 } else { &done[(t - 1) * d..(t - 1) * d + units] };
+            self.w.mul_add_to(prev, &mut pre, self.kernel);
+            let row = &mut rest[..d];
+            for ((x, &p), &xp) in row[..units].iter_mut().zip(&pre).zip(prev) {
+                *x = keep * xp + lr * p.tanh();
+            }
+            if self.include_input {
+                row[units..].copy_from_slice(&aug[1..]);
+            }
+        }
+        let per_step = (self.w.work() + self.w_in.work() + units) as u64;
+        Ok(Run { states, ops: Ops { multiply_adds: per_step * n as u64, ..Ops::default() } })
+    }
+}
+
+fn build(p: &ParamMap, seed: u64) -> Result<Box<dyn Reservoir>> {
+    let p: EsnParams = pmap::from_map("esn", p)?;
+    Ok(Box::new(Esn::new(&p, N_TORQUES, seed)?))
+}
+
+/// Registry entry.
+pub const SPEC: ModelSpec = ModelSpec {
+    name: "esn",
+    about: "leaky tanh Echo State Network (ReservoirPy names; 100 units, sr 0.9 by default)",
+    build,
+};
+
+impl Reservoir for Esn {
+    fn name(&self) -> &str {
+        "esn"
+    }
+    fn input_dim(&self) -> usize {
+        self.inputs
+    }
+    fn state_dim(&self) -> usize {
+        self.units + if self.include_input { self.inputs } else { 0 }
+    }
+    fn neurons(&self) -> usize {
+        self.units
+    }
+    /// Non-zero recurrent, input and bias weights.
+    fn fixed_params(&self) -> usize {
+        self.w.nnz() + self.w_in.nnz()
+    }
+    fn encoding(&self) -> Encoding {
+        Encoding::UNIT
+    }
+    fn washout(&self) -> usize {
+        self.washout
+    }
+    fn run(&self, inputs: ArrayView2<f64>) -> Result<Run> {
+        self.run_from(inputs, ndarray::Array1::zeros(self.units).view())
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,151 @@
+//! Random weights of the ESN, drawn as ReservoirPy's default initialisers do
+//! (`reservoirpy.mat_gen`), from the master seed's `Purpose::Weights` stream:
+//!
+//! - W (units × units): `normal` — exactly round(rc_connectivity · units²) entries (at least
+//!   one) at distinct uniformly drawn positions, each N(0, 1); then rescaled by sr / ρ(W), ρ the
+//!   largest |eigenvalue| computed by LAPACK (`dgeev` through ndarray-linalg's `eigvals`) on the
+//!   dense copy — not estimated by power iteration.
+//! - W_in (units × (1 + inputs)): `bernoulli` — column 0 is the bias column (scaled by `bias`),
+//!   columns 1.. the inputs (scaled by `input_scaling`); round(input_connectivity · size)
+//!   entries of each part (at least one) are ±1 with probability ½ each.
+//!
+//! Each matrix has its own sub-stream (W: 0, inputs: 1, bias: 2), so changing the number of
+//! inputs never changes W.
+
+use ndarray::{Array2, ArrayView2};
+use ndarray_linalg::EigVals;
+use rand::seq::index;
+use rand::RngExt;
+use rand_distr::StandardNormal;
+
+use super::params::EsnParams;
+use crate::error::{Error, Result};
+use crate::seed::{rng_sub, Purpose};
+
+/// Entries of a rows × cols matrix with `connectivity` density: round(c · size), ≥ 1.
+fn nnz_for(rows: usize, cols: usize, connectivity: f64) -> usize {
+    let size = rows * cols;
+    ((connectivity * size as f64).round() as usize).clamp(1, size)
+}
+
+/// Positions (row, col) of `nnz` distinct entries, in row-major order.
+fn positions<R: rand::Rng>(rng: &mut R, rows: usize, cols: usize, nnz: usize) -> Vec<(usize, usize)> {
+    let mut flat = index::sample(rng, rows * cols, nnz).into_vec();
+    flat.sort_unstable();
+    flat.into_iter().map(|k| (k / cols, k % cols)).collect()
+}
+
+/// Largest |eigenvalue| of a square matrix.
+pub fn spectral_radius(a: ArrayView2<f64>) -> Result<f64> {
+    crate::readout::blas::single_threaded();
+    let ev = a.eigvals().map_err(|e| Error::numerical("ESN spectral radius (LAPACK dgeev)", e.to_string()))?;
+    Ok(ev.iter().fold(0.0f64, |m, z| m.max(z.norm())))
+}
+
+/// Draws tried before a nilpotent W (ρ = 0, possible for tiny, very sparse reservoirs) is an
+/// error. The redraws continue the same stream, so the result stays a function of the seed.
+pub const MAX_DRAWS: usize = 100;
+
+/// The recurrent matrix W, rescaled to spectral radius `p.sr`.
+pub fn recurrent(p: &EsnParams, seed: u64) -> Result<Array2<f64>> {
+    let n = p.units;
+    let mut w = Array2::<f64>::zeros((n, n));
+    if p.sr == 0.0 {
+        return Ok(w);
+    }
+    let mut rng = rng_sub(seed, Purpose::Weights, 0);
+    let mut last = Ok(());
+    for _ in 0..MAX_DRAWS {
+        w.fill(0.0);
+        for (i, j) in positions(&mut rng, n, n, nnz_for(n, n, p.rc_connectivity)) {
+            w[[i, j]] = rng.sample(StandardNormal);
+        }
+        last = rescale(&mut w, p.sr, p.rc_connectivity);
+        if last.is_ok() {
+            return Ok(w);
+        }
+    }
+    last.map(|_| w)
+}
+
+/// Multiply `w` by sr / ρ(w); an error naming `rc_connectivity` when ρ(w) = 0.
+pub fn rescale(w: &mut Array2<f64>, sr: f64, rc_connectivity: f64) -> Result<()> {
+    let rho = spectral_radius(w.view())?;
+    if !(rho > 1e-12) || !rho.is_finite() {
+        return Err(Error::param(
+            "rc_connectivity",
+            rc_connectivity,
+            &format!(
+                "a density that gives W ({} units) a non-zero spectral radius; {MAX_DRAWS} draws were \
+                 nilpotent (ρ = {rho:e}): raise rc_connectivity or units, or set sr = 0",
+                w.nrows()
+            ),
+        ));
+    }
+    *w *= sr / rho;
+    Ok(())
+}
+
+/// The input matrix [bias | W_in] (units × (1 + inputs)).
+pub fn input(p: &EsnParams, inputs: usize, seed: u64) -> Array2<f64> {
+    let n = p.units;
+    let mut w = Array2::<f64>::zeros((n, 1 + inputs));
+    let draw = |sub: u64, cols: usize, offset: usize, scale: f64, w: &mut Array2<f64>| {
+        if scale == 0.0 || cols == 0 {
+            return;
+        }
+        let mut rng = rng_sub(seed, Purpose::Weights, sub);
+        for (i, j) in positions(&mut rng, n, cols, nnz_for(n, cols, p.input_connectivity)) {
+            w[[i, offset + j]] = if rng.random::<bool>() { scale } else { -scale };
+        }
+    };
+    draw(1, inputs, 1, p.input_scaling, &mut w);
+    draw(2, 1, 0, p.bias, &mut w);
+    w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ndarray::array;
+
+    #[test]
+    fn spectral_radius_of_known_matrices() {
+        // Rotation by 90° scaled by 2: eigenvalues ±2i.
+        assert!((spectral_radius(array![[0.0, -2.0], [2.0, 0.0]].view()).unwrap() - 2.0).abs() < 1e-12);
+        // Triangular: eigenvalues on the diagonal.
+        let t = array![[0.5, 9.0, 1.0], [0.0, -0.7, 3.0], [0.0, 0.0, 0.2]];
+        assert!((spectral_radius(t.view()).unwrap() - 0.7).abs() < 1e-12);
+    }
+
+    #[test]
+    fn density_and_value_distribution_follow_the_parameters() {
+        let p = EsnParams { units: 200, rc_connectivity: 0.05, input_connectivity: 0.2, input_scaling: 0.3, bias: 0.7, ..Default::default() };
+        let w = recurrent(&p, 3).unwrap();
+        assert_eq!(w.iter().filter(|v| **v != 0.0).count(), 2000);
+        let win = input(&p, 12, 3);
+        let inp = win.slice(ndarray::s![.., 1..]);
+        assert_eq!(inp.iter().filter(|v| **v != 0.0).count(), 480);
+        assert!(inp.iter().all(|v| *v == 0.0 || v.abs() == 0.3));
+        let plus = inp.iter().filter(|v| **v > 0.0).count() as f64;
+        assert!((plus / 480.0 - 0.5).abs() < 0.1, "sign balance {plus}/480");
+        let b = win.column(0);
+        assert_eq!(b.iter().filter(|v| **v != 0.0).count(), 40);
+        assert!(b.iter().all(|v| *v == 0.0 || v.abs() == 0.7));
+        // Changing the number of inputs leaves W alone.
+        assert_eq!(recurrent(&p, 3).unwrap(), w);
+    }
+
+    #[test]
+    fn nilpotent_matrix_is_an_error_naming_rc_connectivity_and_tiny_reservoirs_redraw() {
+        let mut w = array![[0.0, 1.0, 0.0], [0.0, 0.0, 2.0], [0.0, 0.0, 0.0]];
+        let e = rescale(&mut w, 0.9, 0.1).unwrap_err().to_string();
+        assert!(e.contains("rc_connectivity"), "{e}");
+        // One entry in a 3×3 W is off-diagonal (nilpotent) for 2 draws in 3: redrawn.
+        for seed in 0..20 {
+            let p = EsnParams { units: 3, rc_connectivity: 0.1, ..Default::default() };
+            let w = recurrent(&p, seed).unwrap();
+            assert!((spectral_radius(w.view()).unwrap() - 0.9).abs() < 1e-12);
+        }
+    }
+}
