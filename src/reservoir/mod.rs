@@ -13,6 +13,7 @@ pub mod esn;
 pub mod identity;
 pub mod params;
 pub mod registry;
+pub mod tdl;
 
 use ndarray::{Array2, ArrayView2};
 

@@ -17,6 +17,7 @@ pub struct ModelSpec {
 pub static REGISTRY: &[ModelSpec] = &[
     super::identity::SPEC,
     super::esn::SPEC,
+    super::tdl::SPEC,
 ];
 
 /// The spec of a registered model.
