@@ -1,35 +1,55 @@
-//! The ESN's weight matrices in the form the step loop uses, dense or CSR, and their
+//! The ESN's weight matrices in the form the step loop uses, dense or sparse, and their
 //! allocation-free `y += A·x` kernels.
+//!
+//! The sparse form is CSR sliced into chunks of [`LANES`] rows, each chunk padded to its longest
+//! row ("SELL-8", sliced ELLPACK): entry k of the 8 rows of a chunk is stored side by side, so the
+//! kernel runs 8 rows at once with no data-dependent branch (a plain CSR loop mispredicts the end
+//! of every row) and the CPU can gather the 8 x_j in one instruction. Padding entries are
+//! (column 0, value 0).
 //!
 //! Both forms compute every output element the same way: `acc = y[i]`, then
 //! `acc = fma(a_ij, x_j, acc)` for the stored j in increasing order. A dense row also "adds" its
-//! zeros, and `fma(0, x, acc) = acc` exactly for finite x, so the two forms give bit-identical
-//! results. The fused multiply-add is exactly rounded on every path (hardware FMA where the CPU
+//! zeros, a sparse row its padding, and `fma(0, x, acc) = acc` exactly for finite x, so the two
+//! forms give bit-identical results. The fused multiply-add is exactly rounded on every path (hardware FMA where the CPU
 //! has it, detected at run time; the correctly rounded software `f64::mul_add` otherwise), so the
 //! results do not depend on the CPU either.
 //!
 //! Dense storage is by columns (Aᵀ row-major) so that a block of outputs stays in registers
 //! while the columns stream past: y[i..i+B] += A[i..i+B, j]·x_j, no horizontal sums.
 //!
-//! Storage rule (`Storage::Auto`): CSR when the density nnz / (rows·cols) is at most
-//! [`CSR_MAX_DENSITY`], dense otherwise. Measured by `benches/esn_step.rs` on this project's
-//! machine (AVX-512): at density 0.1, CSR and dense cost about the same per step at 100 units
-//! and CSR wins from 200 units on; a CSR multiply-add costs about as much as 3–10 dense ones.
+//! Storage rule (`Storage::Auto`): sparse when the density nnz / (rows·cols) is at most
+//! [`SPARSE_MAX_DENSITY`], dense otherwise. From `benches/esn_step.rs` on this project's
+//! machine (Xeon, AVX-512, one thread): a 100 × 100 mat-vec costs ≈ 0.11 ns per dense entry and
+//! ≈ 0.22 ns per stored sparse entry at density 0.1 (≈ 1.4 entries stored per non-zero with the
+//! padding), so the sparse form wins below a density of about 0.3.
 
 use ndarray::ArrayView2;
 
 use super::params::Storage;
 
-/// Largest density at which `Storage::Auto` chooses CSR.
-pub const CSR_MAX_DENSITY: f64 = 0.15;
+/// Rows per chunk of the sparse form.
+pub const LANES: usize = 8;
+
+/// Largest density at which `Storage::Auto` chooses the sparse form.
+pub const SPARSE_MAX_DENSITY: f64 = 0.3;
 
 /// A matrix ready for `y += A·x`.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Matrix {
-    /// All entries, stored by columns: entry (i, j) at `cols_major[j·rows + i]`.
-    Dense { rows: usize, cols: usize, cols_major: Vec<f64>, nnz: usize },
-    /// Compressed sparse rows, column indices increasing within a row.
-    Csr { rows: usize, cols: usize, indptr: Vec<usize>, indices: Vec<u32>, values: Vec<f64> },
+    /// All entries, stored by columns, each column padded with zero rows to `ld` (a multiple of
+    /// [`LANES`]): entry (i, j) at `cols_major[j·ld + i]`.
+    Dense { rows: usize, cols: usize, ld: usize, cols_major: Vec<f64>, nnz: usize },
+    /// Sliced ELLPACK: chunk c (rows 8c .. 8c + 8) has `chunk_len[c]` entries per row, stored
+    /// from `chunk_start[c]` as `[k][lane]`; column indices increase along k within a row.
+    Sparse {
+        rows: usize,
+        cols: usize,
+        chunk_start: Vec<usize>,
+        chunk_len: Vec<usize>,
+        indices: Vec<u32>,
+        values: Vec<f64>,
+        nnz: usize,
+    },
 }
 
 impl Matrix {
@@ -41,65 +61,77 @@ impl Matrix {
         let sparse = match storage {
             Storage::Dense => false,
             Storage::Sparse => true,
-            Storage::Auto => (nnz as f64) <= CSR_MAX_DENSITY * size as f64,
+            Storage::Auto => (nnz as f64) <= SPARSE_MAX_DENSITY * size as f64,
         };
         if sparse {
-            let mut indptr = Vec::with_capacity(rows + 1);
-            let mut indices = Vec::with_capacity(nnz);
-            let mut values = Vec::with_capacity(nnz);
-            indptr.push(0);
-            for row in a.rows() {
-                for (j, &v) in row.iter().enumerate() {
-                    if v != 0.0 {
-                        indices.push(j as u32);
+            let per_row: Vec<Vec<(u32, f64)>> = a
+                .rows()
+                .into_iter()
+                .map(|r| r.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(j, v)| (j as u32, *v)).collect())
+                .collect();
+            let chunks = rows.div_ceil(LANES);
+            let (mut chunk_start, mut chunk_len) = (Vec::with_capacity(chunks), Vec::with_capacity(chunks));
+            let (mut indices, mut values) = (Vec::new(), Vec::new());
+            for c in 0..chunks {
+                let lanes = &per_row[c * LANES..((c + 1) * LANES).min(rows)];
+                let len = lanes.iter().map(Vec::len).max().unwrap_or(0);
+                chunk_start.push(values.len());
+                chunk_len.push(len);
+                for k in 0..len {
+                    for l in 0..LANES {
+                        let (j, v) = lanes.get(l).and_then(|r| r.get(k)).copied().unwrap_or((0, 0.0));
+                        indices.push(j);
                         values.push(v);
                     }
                 }
-                indptr.push(values.len());
             }
-            Matrix::Csr { rows, cols, indptr, indices, values }
+            Matrix::Sparse { rows, cols, chunk_start, chunk_len, indices, values, nnz }
         } else {
-            let mut cols_major = Vec::with_capacity(rows * cols);
+            let ld = rows.div_ceil(LANES) * LANES;
+            let mut cols_major = Vec::with_capacity(ld * cols);
             for col in a.columns() {
                 cols_major.extend(col.iter().copied());
+                cols_major.resize(cols_major.len() + ld - rows, 0.0);
             }
-            Matrix::Dense { rows, cols, cols_major, nnz }
+            Matrix::Dense { rows, cols, ld, cols_major, nnz }
         }
     }
 
     /// Number of rows.
     pub fn rows(&self) -> usize {
         match self {
-            Matrix::Dense { rows, .. } | Matrix::Csr { rows, .. } => *rows,
+            Matrix::Dense { rows, .. } | Matrix::Sparse { rows, .. } => *rows,
         }
     }
 
     /// Number of columns.
     pub fn cols(&self) -> usize {
         match self {
-            Matrix::Dense { cols, .. } | Matrix::Csr { cols, .. } => *cols,
+            Matrix::Dense { cols, .. } | Matrix::Sparse { cols, .. } => *cols,
         }
     }
 
     /// Non-zero entries.
     pub fn nnz(&self) -> usize {
         match self {
-            Matrix::Dense { nnz, .. } => *nnz,
-            Matrix::Csr { values, .. } => values.len(),
+            Matrix::Dense { nnz, .. } | Matrix::Sparse { nnz, .. } => *nnz,
         }
     }
 
-    /// Multiply-adds one `y += A·x` actually performs (dense: every entry; CSR: the non-zeros).
+    /// Multiply-adds one `y += A·x` actually performs (dense: every entry; sparse: the non-zeros
+    /// and the padding, counted over the real rows only).
     pub fn work(&self) -> usize {
         match self {
-            Matrix::Dense { rows, cols, .. } => rows * cols,
-            Matrix::Csr { values, .. } => values.len(),
+            Matrix::Dense { ld, cols, .. } => ld * cols,
+            Matrix::Sparse { rows, chunk_len, .. } => {
+                chunk_len.iter().enumerate().map(|(c, len)| len * (rows - c * LANES).min(LANES)).sum()
+            }
         }
     }
 
-    /// True for the CSR form.
+    /// True for the sparse form.
     pub fn is_sparse(&self) -> bool {
-        matches!(self, Matrix::Csr { .. })
+        matches!(self, Matrix::Sparse { .. })
     }
 
     /// `y += A·x`. Lengths must match (`x.len() == cols`, `y.len() == rows`); checked by the
@@ -109,8 +141,10 @@ impl Matrix {
         debug_assert_eq!(x.len(), self.cols());
         debug_assert_eq!(y.len(), self.rows());
         match self {
-            Matrix::Dense { rows, cols_major, .. } => kernel.dense(cols_major, *rows, x, y),
-            Matrix::Csr { indptr, indices, values, .. } => kernel.csr(indptr, indices, values, x, y),
+            Matrix::Dense { ld, cols_major, .. } => kernel.dense(cols_major, *ld, x, y),
+            Matrix::Sparse { chunk_start, chunk_len, indices, values, .. } => {
+                kernel.sparse(&SellRef { chunk_start, chunk_len, indices, values }, x, y)
+            }
         }
     }
 }
@@ -144,74 +178,99 @@ impl Kernel {
     }
 
     #[inline]
-    fn dense(self, a: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
+    fn dense(self, a: &[f64], ld: usize, x: &[f64], y: &mut [f64]) {
         match self {
-            Kernel::Portable => dense_generic(a, rows, x, y),
+            Kernel::Portable => dense_generic(a, ld, x, y),
             // SAFETY: these variants are only constructed by `detect` after checking the features.
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2 => unsafe { dense_avx2(a, rows, x, y) },
+            Kernel::Avx2 => unsafe { dense_avx2(a, ld, x, y) },
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => unsafe { dense_avx512(a, rows, x, y) },
+            Kernel::Avx512 => unsafe { dense_avx512(a, ld, x, y) },
         }
     }
 
     #[inline]
-    fn csr(self, indptr: &[usize], indices: &[u32], values: &[f64], x: &[f64], y: &mut [f64]) {
+    fn sparse(self, m: &SellRef, x: &[f64], y: &mut [f64]) {
         match self {
-            Kernel::Portable => csr_generic(indptr, indices, values, x, y),
+            Kernel::Portable => sparse_generic(m, x, y),
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2 => unsafe { csr_avx2(indptr, indices, values, x, y) },
+            Kernel::Avx2 => unsafe { sparse_avx2(m, x, y) },
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => unsafe { csr_avx512(indptr, indices, values, x, y) },
+            Kernel::Avx512 => unsafe { sparse_avx512(m, x, y) },
         }
     }
 }
 
-/// Rows handled per register block of the dense kernel.
-const BLOCK: usize = 32;
-/// Rows per block for the remainder.
-const SMALL: usize = 8;
+/// Rows per register block of the dense kernel: 8 AVX-512 accumulators, enough independent
+/// FMA chains to cover the FMA latency on two ports.
+const BLOCK: usize = 64;
 
+/// Rows i0 .. i0 + B of y += A·x (the rows beyond y.len() are padding: computed, not stored).
 #[inline(always)]
-fn dense_block<const B: usize>(a: &[f64], rows: usize, i0: usize, x: &[f64], y: &mut [f64]) {
+fn dense_block<const B: usize>(a: &[f64], ld: usize, i0: usize, x: &[f64], y: &mut [f64]) {
+    let real = (y.len() - i0).min(B);
     let mut acc = [0.0f64; B];
-    acc.copy_from_slice(&y[i0..i0 + B]);
+    acc[..real].copy_from_slice(&y[i0..i0 + real]);
     for (j, &xj) in x.iter().enumerate() {
-        let col = &a[j * rows + i0..j * rows + i0 + B];
+        let col: &[f64; B] = a[j * ld + i0..j * ld + i0 + B].try_into().expect("block inside the column");
         for k in 0..B {
             acc[k] = col[k].mul_add(xj, acc[k]);
         }
     }
-    y[i0..i0 + B].copy_from_slice(&acc);
+    y[i0..i0 + real].copy_from_slice(&acc[..real]);
 }
 
+/// y += A·x with A stored by columns of length `ld` (≥ y.len(), a multiple of 8).
 #[inline(always)]
-fn dense_body(a: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
-    assert!(a.len() >= rows * x.len() && y.len() >= rows);
+fn dense_body(a: &[f64], ld: usize, x: &[f64], y: &mut [f64]) {
+    assert!(a.len() >= ld * x.len() && ld >= y.len() && ld % LANES == 0);
     let mut i0 = 0;
-    while i0 + BLOCK <= rows {
-        dense_block::<BLOCK>(a, rows, i0, x, y);
+    while i0 + BLOCK <= ld {
+        dense_block::<BLOCK>(a, ld, i0, x, y);
         i0 += BLOCK;
     }
-    while i0 + SMALL <= rows {
-        dense_block::<SMALL>(a, rows, i0, x, y);
-        i0 += SMALL;
-    }
-    while i0 < rows {
-        dense_block::<1>(a, rows, i0, x, y);
-        i0 += 1;
+    match (ld - i0) / LANES {
+        0 => {}
+        1 => dense_block::<8>(a, ld, i0, x, y),
+        2 => dense_block::<16>(a, ld, i0, x, y),
+        3 => dense_block::<24>(a, ld, i0, x, y),
+        4 => dense_block::<32>(a, ld, i0, x, y),
+        5 => dense_block::<40>(a, ld, i0, x, y),
+        6 => dense_block::<48>(a, ld, i0, x, y),
+        _ => dense_block::<56>(a, ld, i0, x, y),
     }
 }
 
+/// Borrowed sparse form, for the kernels.
+struct SellRef<'a> {
+    chunk_start: &'a [usize],
+    chunk_len: &'a [usize],
+    indices: &'a [u32],
+    values: &'a [f64],
+}
+
 #[inline(always)]
-fn csr_body(indptr: &[usize], indices: &[u32], values: &[f64], x: &[f64], y: &mut [f64]) {
-    for (i, yi) in y.iter_mut().enumerate() {
-        let (s, e) = (indptr[i], indptr[i + 1]);
-        let mut acc = *yi;
-        for (&j, &v) in indices[s..e].iter().zip(&values[s..e]) {
-            acc = v.mul_add(x[j as usize], acc);
+fn sparse_body(m: &SellRef, x: &[f64], y: &mut [f64]) {
+    let rows = y.len();
+    // Every stored column index is < cols = x.len() (built so by `from_dense`; padding is 0).
+    assert!(!x.is_empty() || m.values.is_empty());
+    for (c, (&start, &len)) in m.chunk_start.iter().zip(m.chunk_len).enumerate() {
+        let r0 = c * LANES;
+        let lanes = (rows - r0).min(LANES);
+        let mut acc = [0.0f64; LANES];
+        acc[..lanes].copy_from_slice(&y[r0..r0 + lanes]);
+        let ix = &m.indices[start..start + len * LANES];
+        let vs = &m.values[start..start + len * LANES];
+        for (ix, vs) in ix.chunks_exact(LANES).zip(vs.chunks_exact(LANES)) {
+            for l in 0..LANES {
+                let j = ix[l] as usize;
+                debug_assert!(j < x.len());
+                // SAFETY: j < x.len(), see above.
+                let xj = unsafe { *x.get_unchecked(j) };
+                acc[l] = vs[l].mul_add(xj, acc[l]);
+            }
         }
-        *yi = acc;
+        y[r0..r0 + lanes].copy_from_slice(&acc[..lanes]);
     }
 }
 
@@ -219,8 +278,8 @@ fn dense_generic(a: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
     dense_body(a, rows, x, y)
 }
 
-fn csr_generic(indptr: &[usize], indices: &[u32], values: &[f64], x: &[f64], y: &mut [f64]) {
-    csr_body(indptr, indices, values, x, y)
+fn sparse_generic(m: &SellRef, x: &[f64], y: &mut [f64]) {
+    sparse_body(m, x, y)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -237,14 +296,40 @@ unsafe fn dense_avx512(a: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn csr_avx2(indptr: &[usize], indices: &[u32], values: &[f64], x: &[f64], y: &mut [f64]) {
-    csr_body(indptr, indices, values, x, y)
+unsafe fn sparse_avx2(m: &SellRef, x: &[f64], y: &mut [f64]) {
+    sparse_body(m, x, y)
 }
 
+/// The sparse kernel written with AVX-512 intrinsics (LLVM does not vectorize the gather):
+/// one 8-lane gather of x and one fused multiply-add per stored entry of a chunk. Same
+/// arithmetic, lane by lane, as [`sparse_body`].
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn csr_avx512(indptr: &[usize], indices: &[u32], values: &[f64], x: &[f64], y: &mut [f64]) {
-    csr_body(indptr, indices, values, x, y)
+unsafe fn sparse_avx512(m: &SellRef, x: &[f64], y: &mut [f64]) {
+    use std::arch::x86_64::*;
+    let rows = y.len();
+    assert!(m.indices.len() == m.values.len() && (!x.is_empty() || m.values.is_empty()));
+    for (c, (&start, &len)) in m.chunk_start.iter().zip(m.chunk_len).enumerate() {
+        let r0 = c * LANES;
+        let lanes = (rows - r0).min(LANES);
+        let mask: __mmask8 = if lanes == LANES { 0xff } else { ((1u16 << lanes) - 1) as u8 };
+        assert!(start + len * LANES <= m.values.len());
+        // SAFETY: the chunk's entries lie inside `indices`/`values` (asserted), every index is
+        // < x.len() (built so by `from_dense`), and the masked load/store touch rows r0..r0+lanes
+        // of y only.
+        unsafe {
+            let mut acc = _mm512_maskz_loadu_pd(mask, y.as_ptr().add(r0));
+            let (mut ip, mut vp) = (m.indices.as_ptr().add(start), m.values.as_ptr().add(start));
+            for _ in 0..len {
+                let idx = _mm256_loadu_si256(ip as *const __m256i);
+                let xv = _mm512_i32gather_pd::<8>(idx, x.as_ptr());
+                acc = _mm512_fmadd_pd(_mm512_loadu_pd(vp), xv, acc);
+                ip = ip.add(LANES);
+                vp = vp.add(LANES);
+            }
+            _mm512_mask_storeu_pd(y.as_mut_ptr().add(r0), mask, acc);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -256,10 +341,10 @@ mod tests {
         (0..a.nrows()).map(|i| y0[i] + (0..a.ncols()).map(|j| a[[i, j]] * x[j]).sum::<f64>()).collect()
     }
 
-    /// Dense and CSR agree with a naive triple loop and with each other, bit for bit, on every
+    /// Dense and sparse agree with a naive triple loop and with each other, bit for bit, on every
     /// kernel this CPU runs, for sizes that exercise every block remainder.
     #[test]
-    fn dense_and_csr_match_naive_and_each_other() {
+    fn dense_and_sparse_match_naive_and_each_other() {
         let mut kernels = vec![Kernel::Portable];
         if Kernel::detect() != Kernel::Portable {
             kernels.push(Kernel::detect());
@@ -298,10 +383,10 @@ mod tests {
         }
         let m = Matrix::from_dense(a.view(), Storage::Auto);
         assert!(m.is_sparse());
-        assert_eq!((m.nnz(), m.work()), (10, 10));
+        assert_eq!((m.nnz(), m.work()), (10, 10)); // one per row: no padding
         a.fill(0.5);
         let m = Matrix::from_dense(a.view(), Storage::Auto);
         assert!(!m.is_sparse());
-        assert_eq!((m.nnz(), m.work()), (100, 100));
+        assert_eq!((m.nnz(), m.work()), (100, 160)); // columns padded to 16 rows
     }
 }

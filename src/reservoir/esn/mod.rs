@@ -16,13 +16,16 @@
 //! sr = 0.9); the values used in the tables are chosen by the harness's validation-split search
 //! (the same search and budget every model gets), not tuned by hand on the test set.
 //!
-//! Cost per step: `W.work() + W_in.work()` multiply-adds (dense: all entries; CSR: the non-zeros,
+//! Cost per step: `W.work() + W_in.work()` multiply-adds (dense: all entries; sparse: the non-zeros and padding,
 //! see [`matrix`] for the storage rule) plus `units` for the leak, and `units` tanh evaluations.
-//! `Run::ops.multiply_adds` counts exactly these multiply-adds. The step loop allocates nothing:
+//! `Run::ops.multiply_adds` counts exactly these multiply-adds. tanh is this crate's own
+//! vectorised one ([`tanh`], within 4 ulp of glibc's, the same bits on every CPU). The step
+//! loop allocates nothing:
 //! the state row t − 1 is read from, and row t written into, the output matrix itself.
 
 pub mod matrix;
 pub mod params;
+pub mod tanh;
 pub mod weights;
 
 use ndarray::{Array2, ArrayView1, ArrayView2};
@@ -141,9 +144,7 @@ impl Esn {
             let prev: &[f64] = if t == 0 { &x0 } else { &done[(t - 1) * d..(t - 1) * d + units] };
             self.w.mul_add_to(prev, &mut pre, self.kernel);
             let row = &mut rest[..d];
-            for ((x, &p), &xp) in row[..units].iter_mut().zip(&pre).zip(prev) {
-                *x = keep * xp + lr * p.tanh();
-            }
+            tanh::leak(self.kernel, &pre, prev, &mut row[..units], keep, lr);
             if self.include_input {
                 row[units..].copy_from_slice(&aug[1..]);
             }

@@ -30,12 +30,12 @@ pub const MAX_UNITS: usize = 10_000;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Storage {
-    /// Dense when the density exceeds [`super::matrix::CSR_MAX_DENSITY`], CSR otherwise.
+    /// Dense when the density exceeds [`super::matrix::SPARSE_MAX_DENSITY`], sparse otherwise.
     #[default]
     Auto,
     /// Always dense (row-major, stored by columns for the step kernel).
     Dense,
-    /// Always compressed sparse rows.
+    /// Always sparse (CSR sliced into 8-row chunks, see [`super::matrix`]).
     Sparse,
 }
 

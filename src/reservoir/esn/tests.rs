@@ -121,16 +121,16 @@ fn same_seed_same_states_other_seed_other_states() {
     assert_ne!(a.states, c.states);
 }
 
-/// Dense and CSR storage give the same states (the auto rule picks CSR at density 0.1 and
-/// dense at 0.5: both forms are exercised through the public model).
+/// Dense and sparse storage give the same states (the auto rule picks sparse at density 0.1
+/// and dense at 0.6: both forms are exercised through the public model).
 #[test]
 fn dense_and_sparse_storage_give_the_same_states() {
-    for conn in [0.1, 0.5] {
+    for conn in [0.1, 0.6] {
         let u = inputs(200, 12, 1);
         let mk = |storage| Esn::new(&EsnParams { rc_connectivity: conn, storage, ..Default::default() }, 12, 7).unwrap();
         let (d, s, a) = (mk(Storage::Dense), mk(Storage::Sparse), mk(Storage::Auto));
         assert!(!d.recurrent().is_sparse() && s.recurrent().is_sparse());
-        assert_eq!(a.recurrent().is_sparse(), conn <= matrix::CSR_MAX_DENSITY);
+        assert_eq!(a.recurrent().is_sparse(), conn <= matrix::SPARSE_MAX_DENSITY);
         let (rd, rs) = (d.run(u.view()).unwrap(), s.run(u.view()).unwrap());
         assert_eq!(rd.states, rs.states, "connectivity {conn}");
         assert_eq!(rd.states, a.run(u.view()).unwrap().states);

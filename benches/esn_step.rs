@@ -1,0 +1,146 @@
+//! ESN step cost (issue 5 "Speed"): 100 units, 12 inputs, 5000 steps; the machine's dense
+//! matrix–vector throughput at that size (OpenBLAS `dgemv`, this crate's kernel, ndarray's
+//! `dot`); tanh alone; a sweep over 50 – 1 600 units with dense and CSR W; the `tdl` baseline.
+//!
+//! Run: `OPENBLAS_NUM_THREADS=1 cargo bench --bench esn_step -- --noplot`.
+//! Per-step time = reported time / steps; the `thrpt` of the mat-vec group is in FLOP/s
+//! (2 · rows · cols per mat-vec).
+
+use std::hint::black_box;
+use std::os::raw::c_int;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use ndarray::{Array1, Array2};
+use rand::{RngExt, SeedableRng};
+use resbench::reservoir::esn::{weights, Esn, EsnParams, Kernel, Matrix, Storage};
+use resbench::reservoir::tdl::{Tdl, TdlParams};
+use resbench::reservoir::Reservoir;
+
+extern "C" {
+    fn cblas_dgemv(
+        order: c_int, trans: c_int, m: c_int, n: c_int, alpha: f64, a: *const f64, lda: c_int,
+        x: *const f64, incx: c_int, beta: f64, y: *mut f64, incy: c_int,
+    );
+}
+const ROW_MAJOR: c_int = 101;
+const NO_TRANS: c_int = 111;
+
+fn uniform(n: usize, d: usize, seed: u64) -> Array2<f64> {
+    let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    Array2::from_shape_fn((n, d), |_| r.random_range(-1.0..1.0))
+}
+
+/// One model, both storages, from the same weights.
+fn esn_pair(units: usize, conn: f64, seed: u64) -> (Esn, Esn) {
+    let p = EsnParams { units, rc_connectivity: conn, ..Default::default() };
+    let w = weights::recurrent(&p, seed).unwrap();
+    let w_in = weights::input(&p, 12, seed);
+    let mk = |s| Esn::from_matrices(w.view(), w_in.view(), p.lr, p.washout, false, s).unwrap();
+    (mk(Storage::Dense), mk(Storage::Sparse))
+}
+
+fn esn_100(c: &mut Criterion) {
+    resbench::readout::blas::single_threaded();
+    let steps = 5000;
+    let u = uniform(steps, 12, 1);
+    let mut g = c.benchmark_group("esn_step_100u_12in");
+    g.throughput(Throughput::Elements(steps as u64));
+    g.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
+    let default = Esn::new(&EsnParams::default(), 12, 1).unwrap();
+    g.bench_function("default_auto_5000", |b| b.iter(|| default.run(black_box(u.view())).unwrap()));
+    let (d, s) = esn_pair(100, 0.1, 1);
+    g.bench_function("conn0.1_dense_5000", |b| b.iter(|| d.run(black_box(u.view())).unwrap()));
+    g.bench_function("conn0.1_sparse_5000", |b| b.iter(|| s.run(black_box(u.view())).unwrap()));
+    let (full, _) = esn_pair(100, 1.0, 1);
+    g.bench_function("conn1.0_dense_5000", |b| b.iter(|| full.run(black_box(u.view())).unwrap()));
+    g.finish();
+}
+
+fn matvec_100(c: &mut Criterion) {
+    resbench::readout::blas::single_threaded();
+    let n = 100;
+    let a = uniform(n, n, 2);
+    let x: Vec<f64> = uniform(1, n, 3).into_raw_vec_and_offset().0;
+    let mut y = vec![0.0; n];
+    let mut g = c.benchmark_group("matvec_100x100");
+    g.throughput(Throughput::Elements(2 * (n * n) as u64));
+    g.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
+    let a_rm = a.as_slice().unwrap();
+    g.bench_function("openblas_dgemv", |b| {
+        b.iter(|| unsafe {
+            cblas_dgemv(ROW_MAJOR, NO_TRANS, n as c_int, n as c_int, 1.0, a_rm.as_ptr(), n as c_int,
+                x.as_ptr(), 1, 0.0, y.as_mut_ptr(), 1);
+            black_box(&y);
+        })
+    });
+    let k = Kernel::detect();
+    let dense = Matrix::from_dense(a.view(), Storage::Dense);
+    g.bench_function(format!("resbench_dense_{k:?}"), |b| {
+        b.iter(|| {
+            y.fill(0.0);
+            dense.mul_add_to(black_box(&x), &mut y, k);
+            black_box(&y);
+        })
+    });
+    let mut sp = a.clone();
+    sp.indexed_iter_mut().for_each(|((i, j), v)| if (i * 37 + j * 11) % 10 != 0 { *v = 0.0 });
+    let sparse = Matrix::from_dense(sp.view(), Storage::Sparse);
+    g.bench_function(format!("resbench_sparse_density0.1_{k:?}"), |b| {
+        b.iter(|| {
+            y.fill(0.0);
+            sparse.mul_add_to(black_box(&x), &mut y, k);
+            black_box(&y);
+        })
+    });
+    let xa = Array1::from(x.clone());
+    g.bench_function("ndarray_dot", |b| b.iter(|| black_box(a.dot(black_box(&xa)))));
+    g.finish();
+
+    let mut g = c.benchmark_group("tanh_100");
+    g.throughput(Throughput::Elements(n as u64));
+    g.bench_function("f64_tanh", |b| {
+        b.iter(|| {
+            for (o, &v) in y.iter_mut().zip(black_box(&x)) {
+                *o = v.tanh();
+            }
+            black_box(&y);
+        })
+    });
+    let mut out = vec![0.0; n];
+    g.bench_function(format!("resbench_tanh_leak_{k:?}"), |b| {
+        b.iter(|| {
+            resbench::reservoir::esn::tanh::leak(k, black_box(&x), &y, &mut out, 0.0, 1.0);
+            black_box(&out);
+        })
+    });
+    g.finish();
+}
+
+fn sweep(c: &mut Criterion) {
+    resbench::readout::blas::single_threaded();
+    let steps = 500;
+    let u = uniform(steps, 12, 4);
+    let mut g = c.benchmark_group("esn_sweep_conn0.1_500steps");
+    g.sample_size(10).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
+    g.throughput(Throughput::Elements(steps as u64));
+    for units in [50, 100, 200, 400, 800, 1600] {
+        let (d, s) = esn_pair(units, 0.1, 5);
+        g.bench_with_input(BenchmarkId::new("dense", units), &units, |b, _| b.iter(|| d.run(u.view()).unwrap()));
+        g.bench_with_input(BenchmarkId::new("sparse", units), &units, |b, _| b.iter(|| s.run(u.view()).unwrap()));
+    }
+    g.finish();
+}
+
+fn tdl(c: &mut Criterion) {
+    let steps = 5000;
+    let u = uniform(steps, 12, 6);
+    let t = Tdl::new(&TdlParams::default(), 12).unwrap();
+    let mut g = c.benchmark_group("tdl");
+    g.throughput(Throughput::Elements(steps as u64));
+    g.bench_function("lags5_12in_5000", |b| b.iter(|| t.run(black_box(u.view())).unwrap()));
+    g.finish();
+}
+
+criterion_group!(benches, esn_100, matvec_100, sweep, tdl);
+criterion_main!(benches);
