@@ -11,6 +11,7 @@
 
 pub mod esn;
 pub mod identity;
+pub mod lsm;
 pub mod params;
 pub mod registry;
 pub mod tdl;
