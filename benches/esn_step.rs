@@ -1,6 +1,6 @@
 //! ESN step cost (issue 5 "Speed"): 100 units, 12 inputs, 5000 steps; the machine's dense
 //! matrix–vector throughput at that size (OpenBLAS `dgemv`, this crate's kernel, ndarray's
-//! `dot`); tanh alone; a sweep over 50 – 1 600 units with dense and CSR W; the `tdl` baseline.
+//! `dot`); tanh alone; a sweep over 50 – 1 600 units with dense and sparse (SELL-8) W; the `tdl` baseline.
 //!
 //! Run: `OPENBLAS_NUM_THREADS=1 cargo bench --bench esn_step -- --noplot`.
 //! Per-step time = reported time / steps; the `thrpt` of the mat-vec group is in FLOP/s

@@ -1,5 +1,5 @@
 //! `esn`: the leaky-integrator tanh Echo State Network (Jaeger 2001; the 100-unit ESN the paper
-//! compares with, its reference [21]), with ReservoirPy's hyperparameter names.
+//! compares with, its reference \[21\]), with ReservoirPy's hyperparameter names.
 //!
 //! ```text
 //! x(t) = (1 − lr)·x(t−1) + lr·tanh( W_in·[1; u(t)] + W·x(t−1) ),   x(−1) = 0
@@ -12,7 +12,7 @@
 //! density `input_connectivity` ([`weights`]). For sr < 1 and tanh's slope ≤ 1 the network
 //! forgets its initial state (echo state property); the first `washout` states are transients.
 //!
-//! **Hyperparameters of [21] are not published.** The defaults here are ReservoirPy's (and
+//! **Hyperparameters of \[21\] are not published.** The defaults here are ReservoirPy's (and
 //! sr = 0.9); the values used in the tables are chosen by the harness's validation-split search
 //! (the same search and budget every model gets), not tuned by hand on the test set.
 //!
