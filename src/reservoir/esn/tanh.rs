@@ -77,7 +77,7 @@ unsafe fn leak_avx512(pre: &[f64], prev: &[f64], out: &mut [f64], keep: f64, lr:
     leak_body(pre, prev, out, keep, lr)
 }
 
-/// out[i] = keep·prev[i] + lr·tanh(pre[i]) (keep = 1 − lr), on the given kernel.
+/// `out[i] = keep·prev[i] + lr·tanh(pre[i])` (keep = 1 − lr), on the given kernel.
 #[inline]
 pub fn leak(kernel: Kernel, pre: &[f64], prev: &[f64], out: &mut [f64], keep: f64, lr: f64) {
     match kernel {
