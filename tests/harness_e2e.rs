@@ -1,131 +1,14 @@
-//! End-to-end: configs/quick.toml on the fixture, through the harness API. Kinds of the config
-//! that are not registered yet (lsm, esn, tdl while their branches are unmerged) are supplied by
-//! small test-only stand-ins through `Kinds::add`, the same path a user's custom reservoir takes;
-//! once registered, the real models run here.
+//! End-to-end: configs/quick.toml on the fixture, through the harness API, with the registered
+//! models (lsm, esn, identity, tdl) and the LSM spike hook of `reproduce`.
 
 use std::path::{Path, PathBuf};
 
-use ndarray::{Array1, Array2, ArrayView2};
-use rand::RngExt;
-use resbench::data::encoding::Encoding;
+use resbench::experiment::spike_trace::lsm_spike_hook;
 use resbench::experiment::{Harness, Kinds};
 use resbench::report;
-use resbench::reservoir::{self, Ops, ParamMap, Reservoir, Run};
-use resbench::seed::{rng, Purpose};
-use resbench::{Error, Result};
-
-/// Leaky tanh network: x ← (1−lr)·x + lr·tanh(W_in u + W x).
-struct Leaky {
-    name: &'static str,
-    w_in: Array2<f64>,
-    w: Array2<f64>,
-    lr: f64,
-}
-
-impl Reservoir for Leaky {
-    fn name(&self) -> &str {
-        self.name
-    }
-    fn input_dim(&self) -> usize {
-        12
-    }
-    fn state_dim(&self) -> usize {
-        self.w.nrows()
-    }
-    fn neurons(&self) -> usize {
-        self.w.nrows()
-    }
-    fn fixed_params(&self) -> usize {
-        self.w.len() + self.w_in.len()
-    }
-    fn encoding(&self) -> Encoding {
-        Encoding::UNIT
-    }
-    fn washout(&self) -> usize {
-        5
-    }
-    fn run(&self, u: ArrayView2<f64>) -> Result<Run> {
-        reservoir::check_inputs(self, u)?;
-        let n = self.w.nrows();
-        let mut x = Array1::<f64>::zeros(n);
-        let mut states = Array2::zeros((u.nrows(), n));
-        for (t, row) in u.rows().into_iter().enumerate() {
-            let pre = self.w_in.dot(&row) + self.w.dot(&x);
-            x = &x * (1.0 - self.lr) + pre.mapv(f64::tanh) * self.lr;
-            states.row_mut(t).assign(&x);
-        }
-        let macs = (u.nrows() * n * (n + 12)) as u64;
-        Ok(Run { states, ops: Ops { multiply_adds: macs, ..Ops::default() } })
-    }
-}
-
-fn get(p: &ParamMap, allowed: &[&str], key: &str, default: f64) -> Result<f64> {
-    if let Some(k) = p.keys().find(|k| !allowed.contains(&k.as_str())) {
-        return Err(Error::param(k, "?", &format!("one of {allowed:?}")));
-    }
-    Ok(p.get(key).and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64))).unwrap_or(default))
-}
-
-fn leaky(name: &'static str, units: usize, sr: f64, lr: f64, scale: f64, seed: u64) -> Result<Box<dyn Reservoir>> {
-    if units == 0 {
-        return Err(Error::param("units", 0, "≥ 1"));
-    }
-    let mut r = rng(seed, Purpose::Weights);
-    let w_in = Array2::from_shape_fn((units, 12), |_| scale * (r.random::<f64>() * 2.0 - 1.0));
-    let w = Array2::from_shape_fn((units, units), |_| sr * (r.random::<f64>() * 2.0 - 1.0) / (units as f64).sqrt() * 1.7);
-    Ok(Box::new(Leaky { name, w_in, w, lr }))
-}
-
-/// Tapped delay line stand-in: [u(t), u(t−1), …, u(t−L)], u(t<0) = u(0).
-struct Tdl(usize);
-
-impl Reservoir for Tdl {
-    fn name(&self) -> &str {
-        "tdl"
-    }
-    fn input_dim(&self) -> usize {
-        12
-    }
-    fn state_dim(&self) -> usize {
-        12 * (self.0 + 1)
-    }
-    fn neurons(&self) -> usize {
-        0
-    }
-    fn fixed_params(&self) -> usize {
-        0
-    }
-    fn encoding(&self) -> Encoding {
-        Encoding::UNIT
-    }
-    fn run(&self, u: ArrayView2<f64>) -> Result<Run> {
-        reservoir::check_inputs(self, u)?;
-        let states = Array2::from_shape_fn((u.nrows(), self.state_dim()), |(t, c)| u[[t.saturating_sub(c / 12), c % 12]]);
-        Ok(Run { states, ops: Ops::default() })
-    }
-}
 
 fn kinds() -> Kinds {
-    let mut k = Kinds::registry();
-    if reservoir::find("lsm").is_err() {
-        k.add("lsm", |p, s| {
-            let e = get(p, &["n_exc", "n_inh"], "n_exc", 14.0)? as usize;
-            let i = get(p, &["n_exc", "n_inh"], "n_inh", 4.0)? as usize;
-            leaky("lsm", e + i, 0.9, 0.5, 1.0, s)
-        })
-        .unwrap();
-    }
-    if reservoir::find("esn").is_err() {
-        k.add("esn", |p, s| {
-            let a = ["units", "sr", "lr", "input_scaling"];
-            leaky("esn", get(p, &a, "units", 100.0)? as usize, get(p, &a, "sr", 0.9)?, get(p, &a, "lr", 1.0)?, get(p, &a, "input_scaling", 1.0)?, s)
-        })
-        .unwrap();
-    }
-    if reservoir::find("tdl").is_err() {
-        k.add("tdl", |p, _| Ok(Box::new(Tdl(get(p, &["lags"], "lags", 5.0)? as usize)) as Box<dyn Reservoir>)).unwrap();
-    }
-    k
+    Kinds::registry()
 }
 
 fn root() -> PathBuf {
@@ -140,7 +23,7 @@ fn fresh(name: &str) -> PathBuf {
 
 fn harness(out: &Path) -> Harness {
     std::env::set_current_dir(root()).unwrap();
-    Harness::new(&root().join("configs/quick.toml"), out, kinds()).unwrap()
+    Harness::new(&root().join("configs/quick.toml"), out, kinds()).unwrap().with_spike_hook(lsm_spike_hook())
 }
 
 fn reproduce(out: &Path, threads: usize) -> resbench::experiment::Summary {
@@ -227,13 +110,38 @@ fn quick_reproduction_end_to_end() {
     reproduce(&b, 2);
     let same = |f: &str| std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap();
     assert!(same("results.csv"), "results.csv differs between 1 and 2 threads");
-    for f in ["table1.csv", "table2.csv", "grid.csv", "fig4_grid.svg", "fig8_flat.svg", "fig10_fault.svg", "fig11_fault_window.svg"] {
+    for f in [
+        "table1.csv", "table2.csv", "grid.csv", "fig4_grid.svg", "fig6_rates.svg", "fig7_state.svg", "fig8_flat.svg",
+        "fig10_fault.svg", "fig11_fault_window.svg",
+    ] {
         assert!(same(f), "{f} differs between 1 and 2 threads");
     }
     for t in std::fs::read_dir(a.join("traces")).unwrap() {
         let n = t.unwrap().file_name();
         assert!(same(&format!("traces/{}", n.to_string_lossy())), "{n:?} differs");
     }
+
+    // crash safety: a run killed part-way (half the rows, then a torn row) resumes and ends with
+    // the same results as the uninterrupted run; every earlier row is kept as it was
+    let c = fresh("c");
+    std::fs::create_dir_all(&c).unwrap();
+    let whole = std::fs::read_to_string(a.join("results.csv")).unwrap();
+    let lines: Vec<&str> = whole.lines().collect();
+    let keep = lines.len() / 2;
+    let torn = format!("{}\n{}", lines[..keep].join("\n"), &lines[keep][..lines[keep].len() / 3]);
+    std::fs::write(c.join("results.csv"), &torn).unwrap();
+    let resumed = reproduce(&c, 2);
+    let ran = resumed.structure.ran + resumed.ridge.ran + resumed.final_.ran;
+    assert_eq!(ran, lines.len() - keep, "only the lost trials are recomputed");
+    let after = std::fs::read_to_string(c.join("results.csv")).unwrap();
+    assert!(after.starts_with(&format!("{}\n", lines[..keep].join("\n"))), "earlier rows kept");
+    let sorted = |t: &str| {
+        let mut v: Vec<String> = t.lines().map(String::from).collect();
+        v.sort();
+        v
+    };
+    assert_eq!(sorted(&after), sorted(&whole), "the resumed run has every trial, with the same numbers");
+    let _ = std::fs::remove_dir_all(&c);
 
     // `report` redraws from the files alone
     std::fs::remove_file(b.join("table1.csv")).unwrap();

@@ -9,8 +9,10 @@ use crate::error::Result;
 use crate::report::plot::{line_panel, placeholder, svg, Series, LEG_COLOURS, TARGET};
 use crate::report::spikes::SpikeTrace;
 
-/// Readout windows shown.
+/// Readout windows shown in (b).
 pub const WINDOWS: usize = 30;
+/// Readout windows whose decay traces are drawn in (a) (a few, so each curve stays visible).
+pub const TRACE_WINDOWS: usize = 6;
 
 /// The neuron drawn.
 pub fn neuron(tr: &SpikeTrace) -> Option<usize> {
@@ -32,7 +34,7 @@ pub fn draw(trace: Option<&SpikeTrace>, path: &Path) -> Result<()> {
     let reads: Vec<f64> = tr.readout_ms.iter().copied().take(WINDOWS).collect();
     let (w, tau) = (tr.window_ms, tr.tau_ms);
     let mut decay = vec![];
-    for &r in &reads {
+    for &r in reads.iter().take(TRACE_WINDOWS) {
         for &t in tr.spikes_ms[i].iter().filter(|&&t| t > r - w && t < r) {
             // one curve per spike, from the spike to the readout, then a gap (NaN-free: separate points)
             let steps = 20;
@@ -48,7 +50,7 @@ pub fn draw(trace: Option<&SpikeTrace>, path: &Path) -> Result<()> {
         let a = root.split_evenly((2, 1));
         line_panel(
             &a[0],
-            &format!("(a) neuron {i}: exp(−(r − t_s)/τ), τ = {tau} ms, within each {w} ms window"),
+            &format!("(a) neuron {i}: exp(−(t − t_s)/τ) of each spike t_s, τ = {tau} ms, first {TRACE_WINDOWS} readout windows of {w} ms"),
             "time (ms)",
             "decay amplitude (1)",
             &[Series { name: "spike decay traces".into(), colour: LEG_COLOURS[1], points: decay.clone() }],
