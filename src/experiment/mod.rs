@@ -7,6 +7,7 @@ pub mod config;
 pub mod harness;
 pub mod kinds;
 pub mod plan;
+pub mod regenerate;
 pub mod runner;
 pub mod selection;
 pub mod spike_trace;

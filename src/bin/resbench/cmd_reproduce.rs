@@ -2,7 +2,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use resbench::experiment::spike_trace::lsm_spike_hook;
-use resbench::experiment::{Harness, Kinds};
+use resbench::experiment::regenerate::regenerate_datasets;
+use resbench::experiment::{Config, Harness, Kinds};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -20,7 +21,7 @@ pub struct Args {
 pub fn main(a: Args) -> resbench::Result<()> {
     let start = Instant::now();
     if a.regenerate_datasets {
-        regenerate(&a.config)?;
+        regenerate_datasets(&Config::load(&a.config)?)?;
     }
     let h = Harness::new(&a.config, &a.out, Kinds::registry())?.with_spike_hook(lsm_spike_hook());
     let s = h.reproduce()?;
@@ -30,16 +31,4 @@ pub fn main(a: Args) -> resbench::Result<()> {
     let report = resbench::report::write_all(&a.out)?;
     println!("report: {} ({:.1} s)", report.display(), start.elapsed().as_secs_f64());
     Ok(())
-}
-
-/// Hook for the simulator (issue 3): regenerate every dataset of the config before the run.
-fn regenerate(config: &std::path::Path) -> resbench::Result<()> {
-    let c = resbench::experiment::Config::load(config)?;
-    Err(resbench::Error::Config {
-        file: config.to_path_buf(),
-        msg: format!(
-            "--regenerate-datasets: the simulator is not connected to `reproduce` yet; {} dataset(s) would be regenerated",
-            c.datasets.len()
-        ),
-    })
 }
