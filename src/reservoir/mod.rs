@@ -9,10 +9,12 @@
 //! Adding a variant: one file here with `XParams` (serde, `deny_unknown_fields`, defaults,
 //! `validate`) and a type implementing [`Reservoir`], plus one line in [`registry::REGISTRY`].
 
+pub mod esn;
 pub mod identity;
 pub mod lsm;
 pub mod params;
 pub mod registry;
+pub mod tdl;
 
 use ndarray::{Array2, ArrayView2};
 
