@@ -37,6 +37,9 @@ pub struct Config {
     /// Which trials produce the time-series figures.
     #[serde(default)]
     pub figures: Figures,
+    /// Accuracy–efficiency frontier: searches under neuron budgets (issue 9).
+    #[serde(default)]
+    pub frontier: Option<super::frontier_config::FrontierConfig>,
 }
 
 /// The protocol (DESIGN.md "Protocol").
@@ -367,6 +370,9 @@ impl Config {
                     return Err(bad(f, &format!("{key}.min"), r.min, "a ridge ≥ 0"));
                 }
             }
+        }
+        if let Some(fr) = &self.frontier {
+            fr.validate(self, f)?;
         }
         Ok(())
     }

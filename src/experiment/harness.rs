@@ -55,6 +55,8 @@ pub struct Summary {
     pub final_: RunStats,
     /// The selected models, in config order.
     pub selected: Vec<ModelRun>,
+    /// The accuracy–efficiency frontier (`[frontier]`), if configured.
+    pub frontier: super::search::FrontierRun,
 }
 
 impl Harness {
@@ -133,31 +135,20 @@ impl Harness {
 
     /// Refuse a results file with rows from a different version of a terrain's dataset.
     fn check_store(&self) -> Result<()> {
-        results_store::repair(&self.out.join(RESULTS))?;
-        let rows = results_store::read(&self.out.join(RESULTS))?;
-        for t in &self.terrains {
-            let mine = format!("|{}#{}|", t.name, t.fingerprint);
-            let prefix = format!("|{}#", t.name);
-            if let Some(r) = rows.iter().find(|r| r.key.contains(&prefix) && !r.key.contains(&mine)) {
-                return Err(Error::data(
-                    self.out.join(RESULTS),
-                    format!(
-                        "row `{}` was computed on a different `{}` dataset than {}; move the results away to start afresh",
-                        r.key,
-                        t.name,
-                        t.data.source.display()
-                    ),
-                ));
-            }
-        }
-        Ok(())
+        check_terrains(&self.out, &self.terrains)
+    }
+
+    /// The model kinds.
+    pub fn kinds(&self) -> &Kinds {
+        &self.kinds
     }
 
     fn rows(&self) -> Result<Vec<results_store::ResultRow>> {
         results_store::read(&self.out.join(RESULTS))
     }
 
-    fn save_config(&self) -> Result<()> {
+    /// Copy the config text to `<out>/config.toml` (what `resbench report` reads).
+    pub fn save_config(&self) -> Result<()> {
         crate::atomic_file::write(&self.out.join(CONFIG_COPY), self.text.as_bytes())
     }
 
@@ -195,6 +186,29 @@ impl Harness {
                 trace.write(&self.out.join("traces").join(SPIKES))?;
             }
         }
+        sum.frontier = super::search::run(self, None)?;
         Ok(sum)
     }
+}
+
+/// Refuse a results file in `out` with rows from a different version of one of `terrains`.
+pub fn check_terrains(out: &Path, terrains: &[Terrain]) -> Result<()> {
+    results_store::repair(&out.join(RESULTS))?;
+    let rows = results_store::read(&out.join(RESULTS))?;
+    for t in terrains {
+        let mine = format!("|{}#{}|", t.name, t.fingerprint);
+        let prefix = format!("|{}#", t.name);
+        if let Some(r) = rows.iter().find(|r| r.key.contains(&prefix) && !r.key.contains(&mine)) {
+            return Err(Error::data(
+                out.join(RESULTS),
+                format!(
+                    "row `{}` was computed on a different `{}` dataset than {}; move the results away to start afresh",
+                    r.key,
+                    t.name,
+                    t.data.source.display()
+                ),
+            ));
+        }
+    }
+    Ok(())
 }

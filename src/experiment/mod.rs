@@ -4,10 +4,13 @@
 //! validation tail.
 
 pub mod config;
+pub mod frontier_config;
 pub mod harness;
 pub mod kinds;
 pub mod plan;
 pub mod runner;
+pub mod search;
+pub mod search_space;
 pub mod selection;
 pub mod spike_trace;
 pub mod trial;

@@ -6,6 +6,7 @@ pub mod context;
 pub mod csv_table;
 pub mod efficiency;
 pub mod figures;
+pub mod frontier;
 pub mod grid;
 pub mod plot;
 pub mod report_md;
@@ -34,7 +35,9 @@ pub fn write_all(out: &Path) -> Result<PathBuf> {
     let g = grid::write(&ctx, &out.join("grid.csv"))?;
     let eff = efficiency::write(&ctx, &out.join("efficiency.csv"))?;
     write_figures(&ctx, &t2, &g)?;
-    let md = report_md::render(&ctx, &t1, &t2, &g, &eff);
+    let fr = frontier::write(&ctx, out)?;
+    let mut md = report_md::render(&ctx, &t1, &t2, &g, &eff);
+    md.push_str(&frontier::markdown(&ctx, &fr));
     let path = out.join("REPORT.md");
     crate::atomic_file::write(&path, md.as_bytes())?;
     Ok(path)

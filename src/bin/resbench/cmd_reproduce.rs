@@ -24,7 +24,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
     }
     let h = Harness::new(&a.config, &a.out, Kinds::registry())?.with_spike_hook(lsm_spike_hook());
     let s = h.reproduce()?;
-    for (stage, r) in [("selection (structure)", s.structure), ("selection (ridge)", s.ridge), ("test", s.final_)] {
+    for (stage, r) in [("selection (structure)", s.structure), ("selection (ridge)", s.ridge), ("test", s.final_), ("frontier (search)", s.frontier.search), ("frontier (test)", s.frontier.test)] {
         println!("{stage:<22} {} trials: {} run, {} already in results.csv", r.planned, r.ran, r.skipped);
     }
     let report = resbench::report::write_all(&a.out)?;

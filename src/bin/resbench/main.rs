@@ -6,6 +6,7 @@ mod cmd_replay;
 mod cmd_report;
 mod cmd_reproduce;
 mod cmd_run;
+mod cmd_search;
 mod cmd_simulate;
 mod cmd_synthetic;
 
@@ -37,6 +38,8 @@ enum Command {
     Grid(cmd_grid::Args),
     /// Redraw tables, figures and REPORT.md from an output directory alone.
     Report(cmd_report::Args),
+    /// Search the best model of a kind under a neuron budget (the accuracy–efficiency frontier).
+    Search(cmd_search::Args),
 }
 
 fn main() {
@@ -50,6 +53,7 @@ fn main() {
         Command::Reproduce(a) => cmd_reproduce::main(a),
         Command::Grid(a) => cmd_grid::main(a),
         Command::Report(a) => cmd_report::main(a),
+        Command::Search(a) => cmd_search::main(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

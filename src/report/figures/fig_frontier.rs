@@ -1,0 +1,89 @@
+//! `fig_frontier.svg`: test MSE (log) of every searched model's winner against neurons,
+//! trainable parameters and operations per sample (log axes), one row of panels per dataset,
+//! (neurons = the budget: the LSM's liquid n_exc + n_inh, the ESN's units; the LSM's 12 encoder
+//! neurons are in `frontier.csv`'s `neurons` column), with the paper's LSM (triangle) and the baseline (dashed line: it has no neurons) marked.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use crate::error::Result;
+use crate::report::frontier::{Frontier, Point};
+use crate::report::plot::{placeholder, svg, FONT};
+
+const COLOURS: [RGBColor; 4] = [RGBColor(214, 39, 40), RGBColor(31, 119, 180), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+const PAPER: RGBColor = RGBColor(255, 127, 14);
+const BASE: RGBColor = RGBColor(90, 90, 90);
+
+type Axis = (&'static str, fn(&Point) -> f64);
+const AXES: [Axis; 3] = [
+    ("neurons (LSM liquid / ESN units)", |p| p.budget as f64),
+    ("trainable parameters", |p| p.trainable as f64),
+    ("operations per sample", |p| p.ops_per_sample),
+];
+
+fn span(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = v.filter(|v| v.is_finite() && *v > 0.0).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if !lo.is_finite() {
+        return (1.0, 10.0);
+    }
+    (lo / 1.5, hi * 1.5)
+}
+
+/// Draw the figure (a placeholder when there are no frontier points).
+pub fn draw(f: &Frontier, path: &Path) -> Result<()> {
+    let mut datasets: Vec<&str> = f.points.iter().map(|p| p.dataset.as_str()).collect();
+    datasets.dedup();
+    if datasets.is_empty() {
+        return placeholder(path, "Accuracy–efficiency frontier", "no frontier results: configure [frontier] and run `resbench reproduce` or `resbench search`");
+    }
+    let mut models: Vec<&str> = f.points.iter().filter(|p| p.role == "search").map(|p| p.model.as_str()).collect();
+    models.sort();
+    models.dedup();
+    svg(path, (1500, 420 * datasets.len() as u32), |root| {
+        let rows = root.split_evenly((datasets.len(), 3));
+        for (di, d) in datasets.iter().enumerate() {
+            let pts: Vec<&Point> = f.points.iter().filter(|p| p.dataset == *d).collect();
+            let (y0, y1) = span(pts.iter().map(|p| p.test_mse.0));
+            for (ai, (desc, x)) in AXES.iter().enumerate() {
+                let (x0, x1) = span(pts.iter().map(|p| x(p)));
+                let mut chart = ChartBuilder::on(&rows[di * 3 + ai])
+                    .caption(format!("{d}: test MSE vs {desc}"), (FONT, 16))
+                    .margin(10)
+                    .x_label_area_size(40)
+                    .y_label_area_size(65)
+                    .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?;
+                chart.configure_mesh().x_desc(*desc).y_desc("test MSE (normalised units²)").y_label_formatter(&|v| format!("{v:.0e}")).draw()?;
+                for (mi, m) in models.iter().enumerate() {
+                    let c = COLOURS[mi % COLOURS.len()];
+                    let mut line: Vec<(f64, f64)> =
+                        pts.iter().filter(|p| p.role == "search" && p.model == *m).map(|p| (x(p), p.test_mse.0)).filter(|p| p.0 > 0.0).collect();
+                    line.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    chart
+                        .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))?
+                        .label(format!("{m} (best per budget)"))
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+                    chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
+                }
+                for p in pts.iter().filter(|p| p.role == "paper" && x(p) > 0.0) {
+                    chart
+                        .draw_series(std::iter::once(TriangleMarker::new((x(p), p.test_mse.0), 9, PAPER.filled())))?
+                        .label(format!("paper: {}", p.model))
+                        .legend(|(x, y)| TriangleMarker::new((x + 9, y), 6, PAPER.filled()));
+                }
+                for p in pts.iter().filter(|p| p.role == "baseline") {
+                    let y = p.test_mse.0;
+                    chart
+                        .draw_series(DashedLineSeries::new(vec![(x0, y), (x1, y)], 8, 5, BASE.stroke_width(2)))?
+                        .label(format!("baseline: {}", p.model))
+                        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BASE.stroke_width(2)));
+                    if x(p) > 0.0 {
+                        chart.draw_series(std::iter::once(Cross::new((x(p), y), 6, BASE.stroke_width(2))))?;
+                    }
+                }
+                chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
+            }
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,267 @@
+//! The accuracy–efficiency frontier (issue 9), from the results store alone: the search
+//! trajectories (`frontier_search.csv`), the winners and references on test (`frontier.csv`),
+//! `fig_frontier.svg` and the REPORT.md section.
+//!
+//! `frontier.csv` columns:
+//!
+//! ```text
+//! dataset, role, model, kind, budget, params, ridge, neurons, state_dim, trainable_params,
+//! fixed_params, ops_per_sample, val_mse, test_seeds, test_mse_mean, test_mse_sd, test_r_mean, test_r_sd
+//! ```
+//!
+//! `role` is `search` (the winner of a model's search at a budget), `paper` or `baseline`;
+//! `val_mse` is the winner's last-rung score (references: at the chosen ridge); test metrics are
+//! the four-leg means, mean ± population std over seeds 1..=test_seeds.
+//!
+//! `frontier_search.csv` columns: `dataset, model, budget, rung, seeds, candidate, val_mse, kept,
+//! ridge, params` — every scored candidate of every rung.
+
+use std::fmt::Write;
+use std::path::Path;
+
+use crate::error::Result;
+use crate::experiment::plan::canonical_params;
+use crate::experiment::plan::ModelRun;
+use crate::experiment::search::{self, Reference, RowIndex, Search};
+
+use super::context::Ctx;
+use super::csv_table::{write as write_csv, Col};
+use super::stats::mean_sd;
+
+/// One point of the frontier.
+#[derive(Debug, Clone)]
+pub struct Point {
+    pub dataset: String,
+    pub role: String,
+    /// Config model name (search) or reference name.
+    pub model: String,
+    pub kind: String,
+    /// Neuron budget (search), the model's neurons (references).
+    pub budget: usize,
+    pub run: ModelRun,
+    pub neurons: u64,
+    pub state_dim: u64,
+    pub trainable: u64,
+    pub fixed: u64,
+    pub ops_per_sample: f64,
+    pub val_mse: f64,
+    pub seeds: u64,
+    pub test_mse: (f64, f64),
+    pub test_r: (f64, f64),
+}
+
+/// Everything the frontier outputs are drawn from.
+#[derive(Debug, Clone, Default)]
+pub struct Frontier {
+    pub points: Vec<Point>,
+    pub searches: Vec<Search>,
+    pub references: Vec<Reference>,
+    /// Datasets without results, and why.
+    pub notes: Vec<String>,
+}
+
+fn point(idx: &RowIndex, m: &ModelRun, dataset: &str, role: &str, model: &str, budget: Option<usize>, val: f64, seeds: u64) -> Option<Point> {
+    let rows = idx.rows(m, dataset, false, seeds)?;
+    let r0 = rows[0];
+    let mse: Vec<f64> = rows.iter().map(|r| r.test.mean.mse).collect();
+    let r: Vec<f64> = rows.iter().map(|r| r.test.mean.r).collect();
+    Some(Point {
+        dataset: dataset.into(),
+        role: role.into(),
+        model: model.into(),
+        kind: m.kind.clone(),
+        budget: budget.unwrap_or_else(|| liquid(m).unwrap_or(r0.neurons)),
+        run: m.clone(),
+        neurons: r0.neurons as u64,
+        state_dim: r0.state_dim as u64,
+        trainable: r0.trainable_params as u64,
+        fixed: r0.fixed_params as u64,
+        ops_per_sample: mean_sd(&rows.iter().map(|r| r.ops_per_sample).collect::<Vec<_>>()).0,
+        val_mse: val,
+        seeds,
+        test_mse: mean_sd(&mse),
+        test_r: mean_sd(&r),
+    })
+}
+
+/// Liquid neurons (n_exc + n_inh) of an LSM configuration: the budget the search holds fixed
+/// (the row's `neurons` also counts the 12 encoder neurons).
+fn liquid(m: &ModelRun) -> Option<usize> {
+    if m.kind != "lsm" {
+        return None;
+    }
+    let p: crate::reservoir::lsm::LsmParams = crate::reservoir::params::from_map("lsm", &m.params).ok()?;
+    Some(p.n_exc + p.n_inh)
+}
+
+/// Recompute the frontier from the context's config and rows.
+pub fn compute(ctx: &Ctx) -> Result<Frontier> {
+    let Some(fr) = &ctx.config.frontier else { return Ok(Frontier::default()) };
+    let idx = RowIndex::new(&ctx.rows);
+    let searches = search::trajectories(&ctx.config, &ctx.rows)?;
+    let references = search::references(&ctx.config, &ctx.rows);
+    let mut points = vec![];
+    let mut notes = vec![];
+    for d in &fr.datasets {
+        let before = points.len();
+        for s in searches.iter().filter(|s| s.dataset == d.name) {
+            if let Some((w, v)) = &s.winner {
+                points.extend(point(&idx, w, &d.name, "search", &s.model, Some(s.budget), *v, fr.test_seeds));
+            }
+        }
+        for r in references.iter().filter(|r| r.dataset == d.name) {
+            if let Some((m, v)) = &r.chosen {
+                points.extend(point(&idx, m, &d.name, &r.role, &m.name, None, *v, fr.test_seeds));
+            }
+        }
+        if points.len() == before {
+            let why = if d.path.exists() { "no frontier results yet (run `resbench reproduce` or `resbench search`)" } else { "file not found: skipped" };
+            notes.push(format!("`{}` ({}): {why}", d.name, d.path.display()));
+        }
+    }
+    Ok(Frontier { points, searches, references, notes })
+}
+
+/// Write `frontier.csv`, `frontier_search.csv` and `fig_frontier.svg` into `out`.
+pub fn write(ctx: &Ctx, out: &Path) -> Result<Frontier> {
+    let f = compute(ctx)?;
+    let p = &f.points;
+    let text = |g: &dyn Fn(&Point) -> String| p.iter().map(g).collect::<Vec<_>>();
+    let int = |g: &dyn Fn(&Point) -> u64| p.iter().map(g).collect::<Vec<_>>();
+    let num = |g: &dyn Fn(&Point) -> f64| p.iter().map(g).collect::<Vec<_>>();
+    write_csv(
+        &out.join("frontier.csv"),
+        vec![
+            Col::Text("dataset", text(&|x| x.dataset.clone())),
+            Col::Text("role", text(&|x| x.role.clone())),
+            Col::Text("model", text(&|x| x.model.clone())),
+            Col::Text("kind", text(&|x| x.kind.clone())),
+            Col::Int("budget", int(&|x| x.budget as u64)),
+            Col::Text("params", text(&|x| canonical_params(&x.run.params))),
+            Col::Num("ridge", num(&|x| x.run.ridge)),
+            Col::Int("neurons", int(&|x| x.neurons)),
+            Col::Int("state_dim", int(&|x| x.state_dim)),
+            Col::Int("trainable_params", int(&|x| x.trainable)),
+            Col::Int("fixed_params", int(&|x| x.fixed)),
+            Col::Num("ops_per_sample", num(&|x| x.ops_per_sample)),
+            Col::Num("val_mse", num(&|x| x.val_mse)),
+            Col::Int("test_seeds", int(&|x| x.seeds)),
+            Col::Num("test_mse_mean", num(&|x| x.test_mse.0)),
+            Col::Num("test_mse_sd", num(&|x| x.test_mse.1)),
+            Col::Num("test_r_mean", num(&|x| x.test_r.0)),
+            Col::Num("test_r_sd", num(&|x| x.test_r.1)),
+        ],
+    )?;
+    let rows: Vec<(&Search, usize, u64, &search::Scored)> =
+        f.searches.iter().flat_map(|s| s.rungs.iter().enumerate().flat_map(move |(r, (seeds, c))| c.iter().map(move |c| (s, r, *seeds, c)))).collect();
+    let t = |g: &dyn Fn(&(&Search, usize, u64, &search::Scored)) -> String| rows.iter().map(g).collect::<Vec<_>>();
+    let i = |g: &dyn Fn(&(&Search, usize, u64, &search::Scored)) -> u64| rows.iter().map(g).collect::<Vec<_>>();
+    let n = |g: &dyn Fn(&(&Search, usize, u64, &search::Scored)) -> f64| rows.iter().map(g).collect::<Vec<_>>();
+    write_csv(
+        &out.join("frontier_search.csv"),
+        vec![
+            Col::Text("dataset", t(&|x| x.0.dataset.clone())),
+            Col::Text("model", t(&|x| x.0.model.clone())),
+            Col::Int("budget", i(&|x| x.0.budget as u64)),
+            Col::Int("rung", i(&|x| x.1 as u64)),
+            Col::Int("seeds", i(&|x| x.2)),
+            Col::Int("candidate", i(&|x| x.3.index as u64)),
+            Col::Num("val_mse", n(&|x| x.3.val_mse)),
+            Col::Text("kept", t(&|x| x.3.kept.to_string())),
+            Col::Num("ridge", n(&|x| x.3.model.ridge)),
+            Col::Text("params", t(&|x| canonical_params(&x.3.model.params))),
+        ],
+    )?;
+    super::figures::fig_frontier::draw(&f, &out.join("fig_frontier.svg"))?;
+    Ok(f)
+}
+
+fn find<'a>(f: &'a Frontier, dataset: &str, role: &str, kind: &str, budget: Option<usize>) -> Option<&'a Point> {
+    f.points.iter().find(|p| p.dataset == dataset && p.role == role && p.kind == kind && budget.is_none_or(|b| p.budget == b))
+}
+
+fn cell(p: Option<&Point>) -> String {
+    p.map(|p| format!("{:.5} ± {:.5} (R {:.4})", p.test_mse.0, p.test_mse.1, p.test_r.0)).unwrap_or_else(|| "—".into())
+}
+
+/// The REPORT.md section.
+pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
+    let mut s = String::new();
+    let Some(fr) = &ctx.config.frontier else { return s };
+    let _ = writeln!(s, "## Beyond the paper: accuracy–efficiency frontier (`frontier.csv`, `fig_frontier.svg`)\n");
+    let _ = writeln!(
+        s,
+        "Random search with successive halving per model and neuron budget ({} candidates per model, budget and dataset; {} rung(s), keep 1/{} per rung, seeds 1, {}, …; seed {}), \
+         selection on the validation tail only, then the winner on test over {} seeds (mean ± std of the four-leg mean MSE, R in brackets). \
+         LSM: n_exc + n_inh = budget; ESN: units = budget. The paper's LSM and the baseline keep their configured parameters; only their ridge is chosen on validation. \
+         Every scored candidate: `frontier_search.csv`.\n",
+        fr.trials, fr.rungs, fr.eta, fr.rung_seeds(1), fr.seed, fr.test_seeds
+    );
+    for n in &f.notes {
+        let _ = writeln!(s, "- Note: dataset {n}.");
+    }
+    if !f.notes.is_empty() {
+        s.push('\n');
+    }
+    for d in &fr.datasets {
+        if !f.points.iter().any(|p| p.dataset == d.name) {
+            continue;
+        }
+        let _ = writeln!(s, "### `{}` ({})\n", d.name, d.path.display());
+        let paper = find(f, &d.name, "paper", "lsm", None);
+        let base = f.points.iter().find(|p| p.dataset == d.name && p.role == "baseline");
+        let kinds: Vec<String> = {
+            let mut k: Vec<String> = fr.models.iter().filter_map(|m| ctx.config.model(m)).map(|m| m.kind.clone()).collect();
+            k.dedup();
+            k
+        };
+        let _ = write!(s, "| budget |");
+        for k in &kinds {
+            let _ = write!(s, " {k} (best) test MSE |");
+        }
+        let _ = writeln!(s, " {} test MSE |", base.map(|b| b.model.as_str()).unwrap_or("baseline"));
+        let _ = writeln!(s, "|---|{}---|", "---|".repeat(kinds.len()));
+        for &b in &fr.budgets {
+            let _ = write!(s, "| {b} |");
+            for k in &kinds {
+                let _ = write!(s, " {} |", cell(find(f, &d.name, "search", k, Some(b))));
+            }
+            let _ = writeln!(s, " {} |", cell(base));
+        }
+        if let Some(p) = paper {
+            let _ = writeln!(s, "| paper LSM ({} liquid neurons) | {} |{} |", p.budget, cell(Some(p)), " |".repeat(kinds.len()));
+        }
+        let _ = writeln!(s, "\nBest spiking configuration per budget (`{}`):\n", d.name);
+        let _ = writeln!(s, "| budget | val MSE | test MSE | trainable | ops / sample | ridge | params |\n|---|---|---|---|---|---|---|");
+        for &b in &fr.budgets {
+            if let Some(p) = find(f, &d.name, "search", "lsm", Some(b)) {
+                let _ = writeln!(s, "| {b} | {:.5} | {:.5} | {} | {:.0} | {:.2e} | `{}` |", p.val_mse, p.test_mse.0, p.trainable, p.ops_per_sample, p.run.ridge, canonical_params(&p.run.params));
+            }
+        }
+        let _ = writeln!(s, "\n{}\n", verdict(f, &d.name, &fr.budgets, paper, base));
+    }
+    let _ = writeln!(s, "![accuracy–efficiency frontier](fig_frontier.svg)\n");
+    s
+}
+
+fn verdict(f: &Frontier, dataset: &str, budgets: &[usize], paper: Option<&Point>, base: Option<&Point>) -> String {
+    let mut v = vec![];
+    for &b in budgets {
+        let Some(l) = find(f, dataset, "search", "lsm", Some(b)) else { continue };
+        let mut parts = vec![];
+        if let Some(e) = find(f, dataset, "search", "esn", Some(b)) {
+            parts.push(format!("{:.1}× the ESN's MSE", l.test_mse.0 / e.test_mse.0));
+        }
+        if let Some(t) = base {
+            parts.push(format!("{:.2}× `{}`'s", l.test_mse.0 / t.test_mse.0, t.model));
+        }
+        if let Some(p) = paper {
+            parts.push(format!("{:.2}× the paper LSM's", l.test_mse.0 / p.test_mse.0));
+        }
+        v.push(format!("at {b} neurons the best LSM has {}", parts.join(", ")));
+    }
+    if v.is_empty() {
+        return "No LSM search finished on this dataset.".into();
+    }
+    format!("Test MSE ratios (below 1 = the LSM is better): {}.", v.join("; "))
+}
