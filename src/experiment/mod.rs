@@ -8,6 +8,7 @@ pub mod frontier_config;
 pub mod harness;
 pub mod kinds;
 pub mod plan;
+pub mod regenerate;
 pub mod runner;
 pub mod search;
 pub mod search_space;
