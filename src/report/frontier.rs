@@ -229,7 +229,7 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
             let _ = writeln!(s, " {} |", cell(base));
         }
         if let Some(p) = paper {
-            let _ = writeln!(s, "| paper LSM ({} liquid neurons) | {} |{} |", p.budget, cell(Some(p)), " |".repeat(kinds.len()));
+            let _ = writeln!(s, "| paper LSM ({} liquid neurons) | {} |{}", p.budget, cell(Some(p)), " |".repeat(kinds.len()));
         }
         let _ = writeln!(s, "\nBest spiking configuration per budget (`{}`):\n", d.name);
         let _ = writeln!(s, "| budget | val MSE | test MSE | trainable | ops / sample | ridge | params |\n|---|---|---|---|---|---|---|");
