@@ -131,7 +131,7 @@ fn quick_reproduction_end_to_end() {
     let torn = format!("{}\n{}", lines[..keep].join("\n"), &lines[keep][..lines[keep].len() / 3]);
     std::fs::write(c.join("results.csv"), &torn).unwrap();
     let resumed = reproduce(&c, 2);
-    let ran = resumed.structure.ran + resumed.ridge.ran + resumed.final_.ran;
+    let ran = resumed.structure.ran + resumed.ridge.ran + resumed.final_.ran + resumed.frontier.search.ran + resumed.frontier.test.ran;
     assert_eq!(ran, lines.len() - keep, "only the lost trials are recomputed");
     let after = std::fs::read_to_string(c.join("results.csv")).unwrap();
     assert!(after.starts_with(&format!("{}\n", lines[..keep].join("\n"))), "earlier rows kept");
