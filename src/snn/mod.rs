@@ -9,6 +9,7 @@
 //! | [`ring`] | per-neuron ring buffers (spike weights, currents), slot-major flat `Vec` | §1.1 |
 //! | [`izhikevich`] | the neuron: forward Euler in NEST's operation order | §1.2 |
 //! | [`step_current`] | `step_current_generator` | §1.3 |
+//! | [`current_input`] | generator currents, event-driven (bit-identical to per-step events) | §1.3 |
 //! | [`static_synapse`] | `static_synapse` | §1.4 |
 //! | [`poisson`] | `poisson_generator`: an independent train per target, with multiplicity | §1.5 |
 //! | [`tsodyks`] | `tsodyks_synapse` (3-state Tsodyks–Uziel–Markram) | §1.6 |
@@ -27,6 +28,7 @@
 //! NEST never delivers them (it matters only for the final synapse state).
 
 pub mod connect;
+pub mod current_input;
 pub mod draw;
 pub mod izhikevich;
 pub mod liquid_state;

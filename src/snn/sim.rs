@@ -2,11 +2,12 @@
 //!
 //! Per step m:
 //! 1. every step current generator emits amp(m); connection (w, D) adds w·amp(m) into current
-//!    slot m + D of its target (§1.3);
+//!    slot m + D of its target (§1.3). The amplitudes are piecewise constant, so this is done
+//!    event-driven by [`CurrentInput`]: the current a neuron uses changes only in the steps
+//!    s_j + D, and is recomputed there exactly as the slot would have summed it;
 //! 2. every external train event emitted in step m (multiplicity n) adds w·n into spike slot
 //!    m + d of its target (§1.5);
-//! 3. every neuron applies the §1.2 update with spike slot m and the current stored in step m−1,
-//!    then stores current slot m;
+//! 3. every neuron applies the §1.2 update with spike slot m and the current stored in step m−1;
 //! 4. each neuron that fired (stamp m+1), in index order, delivers through its static synapses
 //!    (w into slot m + d) and its tsodyks synapses (§1.6 update at t = stamp time, w·Δy into slot
 //!    m + d). Spikes of the last slice (the last `min_delay` steps) are not delivered: NEST
@@ -14,7 +15,8 @@
 //!    would land after the end anyway, so only the final tsodyks state notices.
 //!
 //! All buffers are allocated before the loop; the loop itself allocates nothing (the external
-//! event queue is a binary heap with one entry per train, pre-sized). Observers are a generic
+//! event queue is a binary heap with one entry per train, pre-sized; in a step without an
+//! external event or a current change each costs one compare). Observers are a generic
 //! parameter, so `()` (no recording) compiles to nothing.
 
 use std::cmp::Reverse;
@@ -24,7 +26,8 @@ use super::izhikevich;
 use super::network::Network;
 use super::poisson::Trains;
 use super::ring::Ring;
-use super::step_current::{Cursor, StepCurrent};
+use super::current_input::CurrentInput;
+use super::step_current::StepCurrent;
 use super::time::{stamp_ms, H};
 use super::tsodyks::Tsodyks;
 use crate::error::{Error, Result};
@@ -102,7 +105,8 @@ pub struct Stats {
     pub spikes: u64,
     /// Spike events delivered into ring buffers (recurrent, input and external).
     pub spike_events: u64,
-    /// Current events (generator → neuron, one per connection and step).
+    /// Current events NEST sends (generator → neuron, one per connection and step). This engine
+    /// does not send them (see [`CurrentInput`]); the count is for comparison only.
     pub current_events: u64,
     /// Neuron updates (neurons × steps).
     pub neuron_updates: u64,
@@ -134,12 +138,9 @@ pub fn simulate<T: Trains, O: Observer>(
     let mut v = vec![p.v_init; n];
     let mut u = vec![net.u_init.value(); n];
     let mut cur = vec![0.0f64; n];
-    let max_cur_delay = net.currents.iter().map(|c| c.delay as u64).max().unwrap_or(1);
     let mut spike_ring = Ring::new(n, net.max_delay);
-    let mut cur_ring = Ring::new(n, max_cur_delay);
     let mut tso = net.tsodyks.clone();
-    let mut cursors: Vec<Cursor<'_>> = gens.iter().map(|g| g.cursor()).collect();
-    let mut amps = vec![0.0f64; gens.len()];
+    let mut currents = CurrentInput::new(&net.currents, gens);
     let mut fired: Vec<u32> = Vec::with_capacity(n);
     let mut spk = vec![false; n];
     let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::with_capacity(net.ext.len() + 1);
@@ -150,51 +151,46 @@ pub fn simulate<T: Trains, O: Observer>(
             heap.push(Reverse((s, k as u32)));
         }
     }
+    let mut next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
     let last_slice = ((n_steps.max(1) - 1) / net.min_delay) * net.min_delay;
     let mut st = Stats { steps: n_steps, ..Stats::default() };
 
     for m in 0..n_steps {
-        // 1. step current generators (§1.3)
-        if !net.currents.is_empty() {
-            for (a, c) in amps.iter_mut().zip(cursors.iter_mut()) {
-                *a = c.amplitude(m);
-            }
-            for c in &net.currents {
-                cur_ring.add(m + c.delay as u64, c.target as usize, c.w * amps[c.gen as usize]);
-            }
+        // 1. step current generators (§1.3), event-driven: I changes only at amplitude changes
+        if m == currents.next {
+            currents.apply(m, &mut cur);
         }
         // 2. external trains (§1.5)
-        while let Some(&Reverse((s, k))) = heap.peek() {
-            if s != m {
-                break;
-            }
-            heap.pop();
-            let k = k as usize;
-            let e = net.ext[k];
-            spike_ring.add(m + e.delay as u64, e.target as usize, e.w * mult[k] as f64);
-            st.spike_events += 1;
-            if let Some((s2, m2)) = trains.next_event(k) {
-                if s2 <= m {
-                    return Err(Error::param("external train", s2, "strictly increasing emission steps"));
+        if m == next_ext {
+            while let Some(&Reverse((s, k))) = heap.peek() {
+                if s != m {
+                    break;
                 }
-                mult[k] = m2;
-                heap.push(Reverse((s2, k as u32)));
+                heap.pop();
+                let k = k as usize;
+                let e = net.ext[k];
+                spike_ring.add(m + e.delay as u64, e.target as usize, e.w * mult[k] as f64);
+                st.spike_events += 1;
+                if let Some((s2, m2)) = trains.next_event(k) {
+                    if s2 <= m {
+                        return Err(Error::param("external train", s2, "strictly increasing emission steps"));
+                    }
+                    mult[k] = m2;
+                    heap.push(Reverse((s2, k as u32)));
+                }
             }
+            next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
         }
-        // 3. neurons (§1.2)
+        // 3. neurons (§1.2): a branch-free pass over zipped slices (vectorised; same IEEE
+        // operations as izhikevich::step), then a scan for the (rare) spikes.
         {
             let srow = spike_ring.row_mut(m);
-            let crow = cur_ring.row_mut(m);
-            // Branch-free pass (vectorisable; same IEEE operations as izhikevich::step), then a
-            // scan for the (rare) spikes.
             let mut any = false;
-            for i in 0..n {
-                let fired_i = izhikevich::step_select(&p, H, &mut v[i], &mut u[i], cur[i], srow[i]);
-                spk[i] = fired_i;
+            for (((v, u), (&i, s)), f) in v.iter_mut().zip(u.iter_mut()).zip(cur.iter().zip(srow.iter_mut())).zip(spk.iter_mut()) {
+                let fired_i = izhikevich::step_select(&p, H, v, u, i, *s);
+                *s = 0.0;
+                *f = fired_i;
                 any |= fired_i;
-                srow[i] = 0.0;
-                cur[i] = crow[i];
-                crow[i] = 0.0;
             }
             if any {
                 for (i, &f) in spk.iter().enumerate() {

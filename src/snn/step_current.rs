@@ -43,6 +43,16 @@ impl StepCurrent {
         self.stamps.is_empty()
     }
 
+    /// Change stamps s_j (steps).
+    pub fn stamps(&self) -> &[u64] {
+        &self.stamps
+    }
+
+    /// Amplitude values (pA), one per stamp.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
     /// A cursor for a run, starting at amplitude 0.
     pub fn cursor(&self) -> Cursor<'_> {
         Cursor { gen: self, next: 0, amp: 0.0 }

@@ -16,8 +16,15 @@
 //! * **Counts**: `neurons()` = encoders + liquid (the 12 encoders are simulated neurons too; the
 //!   12 generators are devices, not counted). `fixed_params()` = 2 per static/current/noise
 //!   connection (weight, delay) + 8 per tsodyks synapse (w, delay, U, τ_psc, τ_fac, τ_rec, u0,
-//!   x0). `Ops` = synaptic events (spike deliveries incl. noise, plus generator current events)
-//!   and neuron updates (neurons × steps).
+//!   x0). `Ops.synaptic_events` = spike deliveries into ring buffers: recurrent (static input
+//!   synapses encoder → liquid and tsodyks liquid → liquid, one per outgoing synapse of every
+//!   delivered spike) and noise (one per Poisson event, whatever its multiplicity). Generator
+//!   currents are *not* counted: they are piecewise constant and handled event-driven (a
+//!   recomputation per amplitude change, [`crate::snn::current_input`]); NEST would send one
+//!   current event per connection and step (12 × 3,000,010 for the paper run, in
+//!   `Stats::current_events`). `Ops.neuron_updates` = neurons × steps (encoders included). An
+//!   ESN's multiply-adds compare with the sum of the two: each event is one add into a buffer,
+//!   each neuron update ≈ 10 floating-point operations.
 //! * **Seeds**: the network from `seed::rng(seed, Weights)`, the noise from
 //!   `seed::rng(seed, Noise)`, created afresh in every `run`: same inputs and seed → bit-identical
 //!   states. The step loop allocates nothing.
@@ -212,7 +219,7 @@ impl Reservoir for Lsm {
         let states = self.to_array(inputs.nrows(), self.pick(&state))?;
         Ok(Run {
             states,
-            ops: Ops { synaptic_events: st.spike_events + st.current_events, neuron_updates: st.neuron_updates, multiply_adds: 0 },
+            ops: Ops { synaptic_events: st.spike_events, neuron_updates: st.neuron_updates, multiply_adds: 0 },
         })
     }
 }

@@ -1,0 +1,162 @@
+//! Event-driven input currents from step current generators (lsm-semantics §1.3, §1.2 "current
+//! lag"), equivalent bit for bit to NEST's per-step current events through a ring buffer.
+//!
+//! NEST: generator g emits amp_g(k) in every step k; connection c (weight w_c, delay D_c) adds
+//! w_c·amp_g(k) into current slot k + D_c of its target; the neuron stores slot m at the end of
+//! step m and uses it in step m + 1. So the current used in step m is the content of slot m − 1:
+//!
+//! ```text
+//! I_t(m) = (((0.0 + w_c1·a_c1(m)) + w_c2·a_c2(m)) + …)      a_c(m) = amp_g(m − 1 − D_c)
+//! ```
+//!
+//! and since amp_g switches to values[j] in generator step s_j − 1, a_c(m) switches to values[j]
+//! in step **m = s_j + D_c** (0 before the first change). The terms are summed in the order the
+//! slot received them: a connection with a larger delay wrote the slot in an earlier step, and
+//! within one step connections are visited in insertion order, so the order is (D_c descending,
+//! insertion index ascending). Between changes I_t is constant, so instead of one event per
+//! connection and step we keep I_t in `cur[t]` and recompute it (from 0.0, in that order) only in
+//! the steps where one of its connections changes. The next change step is one compare per step.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::network::CurrentConn;
+use super::step_current::StepCurrent;
+
+/// Run-time state of the current inputs (created inside a run).
+#[derive(Debug, Clone)]
+pub struct CurrentInput<'a> {
+    conns: &'a [CurrentConn],
+    gens: &'a [StepCurrent],
+    /// Present amplitude a_c of each connection.
+    amp: Vec<f64>,
+    /// Next amplitude index j of each connection.
+    next_j: Vec<usize>,
+    /// Connections grouped by target, each group in summation order.
+    by_target: Vec<u32>,
+    /// For each connection, the range of its target's group in `by_target`.
+    group: Vec<(u32, u32)>,
+    /// Pending changes (step s_j + D_c, connection c), earliest first.
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    /// The earliest pending change step (u64::MAX when none is left).
+    pub next: u64,
+}
+
+impl<'a> CurrentInput<'a> {
+    /// For the current connections `conns` (generator indices into `gens`, already checked).
+    pub fn new(conns: &'a [CurrentConn], gens: &'a [StepCurrent]) -> Self {
+        let mut order: Vec<u32> = (0..conns.len() as u32).collect();
+        order.sort_by_key(|&c| {
+            let cc = &conns[c as usize];
+            (cc.target, Reverse(cc.delay), c)
+        });
+        let mut group = vec![(0u32, 0u32); conns.len()];
+        let mut lo = 0;
+        while lo < order.len() {
+            let t = conns[order[lo] as usize].target;
+            let mut hi = lo;
+            while hi < order.len() && conns[order[hi] as usize].target == t {
+                hi += 1;
+            }
+            for &c in &order[lo..hi] {
+                group[c as usize] = (lo as u32, hi as u32);
+            }
+            lo = hi;
+        }
+        let mut heap = BinaryHeap::with_capacity(conns.len() + 1);
+        for (c, cc) in conns.iter().enumerate() {
+            if let Some(&s) = gens[cc.gen as usize].stamps().first() {
+                heap.push(Reverse((s + cc.delay as u64, c as u32)));
+            }
+        }
+        let next = heap.peek().map_or(u64::MAX, |r| r.0 .0);
+        CurrentInput { conns, gens, amp: vec![0.0; conns.len()], next_j: vec![0; conns.len()], by_target: order, group, heap, next }
+    }
+
+    /// Apply every change of step `m` (call when `m == self.next`, before the neuron update).
+    pub fn apply(&mut self, m: u64, cur: &mut [f64]) {
+        while let Some(&Reverse((s, c))) = self.heap.peek() {
+            if s != m {
+                break;
+            }
+            self.heap.pop();
+            let c = c as usize;
+            let cc = self.conns[c];
+            let g = &self.gens[cc.gen as usize];
+            let j = self.next_j[c];
+            self.amp[c] = g.values()[j];
+            self.next_j[c] = j + 1;
+            if let Some(&s2) = g.stamps().get(j + 1) {
+                self.heap.push(Reverse((s2 + cc.delay as u64, c as u32)));
+            }
+            // Recompute the target's sum (idempotent, so several changes in one step are fine).
+            let (lo, hi) = self.group[c];
+            let mut sum = 0.0;
+            for &k in &self.by_target[lo as usize..hi as usize] {
+                sum += self.conns[k as usize].w * self.amp[k as usize];
+            }
+            cur[cc.target as usize] = sum;
+        }
+        self.next = self.heap.peek().map_or(u64::MAX, |r| r.0 .0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::snn::ring::Ring;
+
+    /// NEST's way, per step: every connection adds w·amp(m) into current slot m + D; the neuron
+    /// reads slot m − 1 in step m.
+    fn per_step_reference(conns: &[CurrentConn], gens: &[StepCurrent], n: usize, steps: u64) -> Vec<Vec<f64>> {
+        let dmax = conns.iter().map(|c| c.delay as u64).max().unwrap();
+        let mut ring = Ring::new(n, dmax);
+        let mut cursors: Vec<_> = gens.iter().map(|g| g.cursor()).collect();
+        let mut cur = vec![0.0; n];
+        let mut out = vec![];
+        for m in 0..steps {
+            let amps: Vec<f64> = cursors.iter_mut().map(|c| c.amplitude(m)).collect();
+            for c in conns {
+                ring.add(m + c.delay as u64, c.target as usize, c.w * amps[c.gen as usize]);
+            }
+            out.push(cur.clone());
+            let row = ring.row_mut(m);
+            cur.copy_from_slice(row);
+            row.fill(0.0);
+        }
+        out
+    }
+
+    #[test]
+    fn matches_per_step_current_events_bit_for_bit() {
+        let gens = vec![
+            StepCurrent::from_stamps(vec![1, 7, 8, 30], vec![0.1, 1.0, -3.3, 1.0]).unwrap(),
+            StepCurrent::from_stamps(vec![5, 6], vec![1e-17, 1.0]).unwrap(),
+            StepCurrent::default(),
+        ];
+        // Target 1 has three connections. From step 32 on the slot holds
+        // (1.0 + 1.1e-16) + 1.1e-16 = 1.0 (the delay-9 connection wrote first), whereas insertion
+        // order would give (1.1e-16 + 1.1e-16) + 1.0 = 1.0000000000000002.
+        let conns = vec![
+            CurrentConn { gen: 0, target: 0, delay: 3, w: 1.0 },
+            CurrentConn { gen: 0, target: 1, delay: 2, w: 1.1e-16 },
+            CurrentConn { gen: 1, target: 1, delay: 2, w: 1.1e-16 },
+            CurrentConn { gen: 1, target: 1, delay: 9, w: 1.0 },
+            CurrentConn { gen: 2, target: 2, delay: 1, w: -2.0 },
+            CurrentConn { gen: 0, target: 2, delay: 1, w: -0.0 },
+        ];
+        let n = 4;
+        let want = per_step_reference(&conns, &gens, n, 60);
+        let mut ci = CurrentInput::new(&conns, &gens);
+        let mut cur = vec![0.0; n];
+        for (m, w) in want.iter().enumerate() {
+            if m as u64 == ci.next {
+                ci.apply(m as u64, &mut cur);
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&cur), bits(w), "step {m}");
+        }
+        assert_eq!(ci.next, u64::MAX);
+        assert_eq!(want[40][1], 1.0, "the test exercises the summation order");
+    }
+}
