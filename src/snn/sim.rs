@@ -142,7 +142,7 @@ pub fn simulate<T: Trains, O: Observer>(
     let mut tso = net.tsodyks.clone();
     let mut currents = CurrentInput::new(&net.currents, gens);
     let mut fired: Vec<u32> = Vec::with_capacity(n);
-    let mut spk = vec![false; n];
+    let mut spk = vec![0u8; n];
     let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::with_capacity(net.ext.len() + 1);
     let mut mult = vec![0u32; net.ext.len()];
     for k in 0..net.ext.len() {
@@ -181,21 +181,14 @@ pub fn simulate<T: Trains, O: Observer>(
             }
             next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
         }
-        // 3. neurons (§1.2): a branch-free pass over zipped slices (vectorised; same IEEE
-        // operations as izhikevich::step), then a scan for the (rare) spikes.
-        {
-            let srow = spike_ring.row_mut(m);
-            let mut any = false;
-            for (((v, u), (&i, s)), f) in v.iter_mut().zip(u.iter_mut()).zip(cur.iter().zip(srow.iter_mut())).zip(spk.iter_mut()) {
-                let fired_i = izhikevich::step_select(&p, H, v, u, i, *s);
-                *s = 0.0;
-                *f = fired_i;
-                any |= fired_i;
-            }
-            if any {
-                for (i, &f) in spk.iter().enumerate() {
-                    if f {
-                        fired.push(i as u32);
+        // 3. neurons (§1.2), then a scan for the (rare) spikes, 8 flags at a time
+        if izhikevich::step_all(&p, H, &mut v, &mut u, &cur, spike_ring.row_mut(m), &mut spk) {
+            for (c, flags) in spk.chunks(8).enumerate() {
+                if flags.iter().any(|&f| f != 0) {
+                    for (k, &f) in flags.iter().enumerate() {
+                        if f != 0 {
+                            fired.push((8 * c + k) as u32);
+                        }
                     }
                 }
             }
