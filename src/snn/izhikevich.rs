@@ -121,46 +121,21 @@ pub fn step_select(p: &IzhParams, h: f64, v: &mut f64, u: &mut f64, i: f64, s: f
     spike
 }
 
+/// Neurons per block of the vectorised pass: the simulator pads its neuron arrays to a multiple
+/// of this (8 f64 = one AVX-512 register, two AVX2, four SSE2).
+pub const LANES: usize = 8;
+
 /// One step of every neuron: `v`, `u` updated in place, `s` (spike slot of this step) read and
 /// cleared, `i` the currents stored in the previous step; `fired[k]` = 1 if neuron k fired.
-/// Returns whether any neuron fired. All slices have the same length.
+/// Returns whether any neuron fired. All slices have the same length (best a multiple of
+/// [`LANES`], so that the vector loop has no remainder).
 ///
-/// The loop is branch-free and vectorised; on x86-64 it is compiled three times (baseline SSE2,
-/// AVX2, AVX-512F) and the widest the CPU supports is picked at run time. Only the vector width
-/// changes: every lane performs the same IEEE operations in the same order as [`step`] (Rust
-/// never contracts to FMA nor reassociates), so the results are bit-identical on every path.
-#[inline]
-pub fn step_all(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F (checked just above).
-            return unsafe { step_all_avx512(p, h, v, u, i, s, fired) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            return unsafe { step_all_avx2(p, h, v, u, i, s, fired) };
-        }
-    }
-    step_all_body(p, h, v, u, i, s, fired)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn step_all_avx512(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
-    step_all_body(p, h, v, u, i, s, fired)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn step_all_avx2(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
-    step_all_body(p, h, v, u, i, s, fired)
-}
-
+/// A branch-free loop over zipped slices (no bounds checks), which the loop vectoriser turns into
+/// vector code of the width the caller is compiled for (see [`super::sim`]). Every lane keeps
+/// [`step`]'s IEEE operations and their order (Rust never contracts to FMA nor reassociates),
+/// so the results are bit-identical to [`step`] at any width.
 #[inline(always)]
-fn step_all_body(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
-    let n = v.len();
-    let (u, i, s, fired) = (&mut u[..n], &i[..n], &mut s[..n], &mut fired[..n]);
+pub fn step_all(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
     let mut any = false;
     for ((((v, u), &i), s), f) in v.iter_mut().zip(u.iter_mut()).zip(i).zip(s.iter_mut()).zip(fired.iter_mut()) {
         let spike = step_select(p, h, v, u, i, *s);

@@ -123,6 +123,11 @@ pub struct Outcome {
 }
 
 /// Simulate `n_steps` steps from the initial state. `gens` has one entry per generator.
+///
+/// The step loop is compiled three times on x86-64 (baseline SSE2, AVX2, AVX-512F) and the
+/// widest the CPU supports is picked once per run, so the neuron pass is vectorised at the
+/// CPU's width with its constants hoisted out of the loop. Only the vector width differs: no
+/// FMA contraction, no reassociation, so every path gives the same bits.
 pub fn simulate<T: Trains, O: Observer>(
     net: &Network,
     n_steps: u64,
@@ -133,16 +138,47 @@ pub fn simulate<T: Trains, O: Observer>(
     if gens.len() != net.n_gens {
         return Err(Error::param("generators", gens.len(), &format!("{} step current generators", net.n_gens)));
     }
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F (checked just above).
+            return unsafe { simulate_avx512(net, n_steps, gens, trains, obs) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { simulate_avx2(net, n_steps, gens, trains, obs) };
+        }
+    }
+    simulate_body(net, n_steps, gens, trains, obs)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn simulate_avx512<T: Trains, O: Observer>(net: &Network, n_steps: u64, gens: &[StepCurrent], trains: &mut T, obs: &mut O) -> Result<Outcome> {
+    simulate_body(net, n_steps, gens, trains, obs)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn simulate_avx2<T: Trains, O: Observer>(net: &Network, n_steps: u64, gens: &[StepCurrent], trains: &mut T, obs: &mut O) -> Result<Outcome> {
+    simulate_body(net, n_steps, gens, trains, obs)
+}
+
+/// The step loop (see the module doc). Neuron arrays are padded to a multiple of
+/// [`izhikevich::LANES`] with idle neurons (no input, never read, never delivered).
+#[inline(always)]
+fn simulate_body<T: Trains, O: Observer>(net: &Network, n_steps: u64, gens: &[StepCurrent], trains: &mut T, obs: &mut O) -> Result<Outcome> {
     let n = net.n;
+    let n_pad = n.next_multiple_of(izhikevich::LANES);
     let p = net.izh;
-    let mut v = vec![p.v_init; n];
-    let mut u = vec![net.u_init.value(); n];
-    let mut cur = vec![0.0f64; n];
-    let mut spike_ring = Ring::new(n, net.max_delay);
+    let mut v = vec![p.v_init; n_pad];
+    let mut u = vec![net.u_init.value(); n_pad];
+    let mut cur = vec![0.0f64; n_pad];
+    let mut spike_ring = Ring::new(n_pad, net.max_delay);
     let mut tso = net.tsodyks.clone();
     let mut currents = CurrentInput::new(&net.currents, gens);
     let mut fired: Vec<u32> = Vec::with_capacity(n);
-    let mut spk = vec![0u8; n];
+    let mut spk = vec![0u8; n_pad];
     let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::with_capacity(net.ext.len() + 1);
     let mut mult = vec![0u32; net.ext.len()];
     for k in 0..net.ext.len() {
@@ -181,15 +217,19 @@ pub fn simulate<T: Trains, O: Observer>(
             }
             next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
         }
-        // 3. neurons (§1.2), then a scan for the (rare) spikes, 8 flags at a time
+        // 3. neurons (§1.2), then a scan of the (rare) spike flags: 8 flag bytes as one word,
+        // its set bytes found with trailing_zeros (ascending, so padding comes last)
         if izhikevich::step_all(&p, H, &mut v, &mut u, &cur, spike_ring.row_mut(m), &mut spk) {
-            for (c, flags) in spk.chunks(8).enumerate() {
-                if flags.iter().any(|&f| f != 0) {
-                    for (k, &f) in flags.iter().enumerate() {
-                        if f != 0 {
-                            fired.push((8 * c + k) as u32);
-                        }
+            let (blocks, _) = spk.as_chunks::<8>();
+            'scan: for (b, flags) in blocks.iter().enumerate() {
+                let mut word = u64::from_le_bytes(*flags);
+                while word != 0 {
+                    let i = 8 * b + (word.trailing_zeros() / 8) as usize;
+                    if i >= n {
+                        break 'scan;
                     }
+                    fired.push(i as u32);
+                    word &= word - 1;
                 }
             }
         }
@@ -218,7 +258,7 @@ pub fn simulate<T: Trains, O: Observer>(
             fired.clear();
         }
         if O::WANTS_STEP {
-            obs.step_end(m, &v, &u);
+            obs.step_end(m, &v[..n], &u[..n]);
         }
     }
     st.current_events = net.currents.len() as u64 * n_steps;
