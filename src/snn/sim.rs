@@ -29,7 +29,7 @@ use super::ring::Ring;
 use super::current_input::CurrentInput;
 use super::step_current::StepCurrent;
 use super::time::{stamp_ms, H};
-use super::tsodyks::Tsodyks;
+use super::tsodyks::{Factors, Tsodyks};
 use crate::error::{Error, Result};
 
 /// Receives what happens during a run. Every method has an empty default.
@@ -249,8 +249,20 @@ fn simulate_body<T: Trains, O: Observer>(net: &Network, n_steps: u64, gens: &[St
                 }
                 let r = net.tsodyks_range(j);
                 st.spike_events += (net.static_out(j).len() + r.len()) as u64;
+                // Consecutive synapses with the same Δ (bits) and time constants share the
+                // factors (identical inputs of the same pure functions: same bits).
+                let mut memo: Option<(u64, Tsodyks, Factors)> = None;
                 for syn in &mut tso[r] {
-                    let w = syn.on_spike(t);
+                    let h = t - syn.t_last;
+                    let f = match memo {
+                        Some((hb, ref proto, f)) if hb == h.to_bits() && proto.same_taus(syn) => f,
+                        _ => {
+                            let f = syn.factors(h);
+                            memo = Some((h.to_bits(), *syn, f));
+                            f
+                        }
+                    };
+                    let w = syn.on_spike_with(t, &f);
                     spike_ring.add(m + syn.delay as u64, syn.target as usize, w);
                 }
             }

@@ -98,20 +98,55 @@ impl TsodyksParams {
     }
 }
 
+/// The propagation factors of one inter-spike interval Δ for one (τ_fac, τ_psc, τ_rec): pure
+/// functions of those four doubles, so synapses that share them (all outgoing synapses of one
+/// neuron share t_last, hence Δ; a class shares the τs) can share one computation bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Factors {
+    /// exp(−Δ/τ_fac), or 0 without facilitation.
+    pub fu: f64,
+    /// exp(−Δ/τ_psc).
+    pub fy: f64,
+    /// expm1(−Δ/τ_rec).
+    pub gr: f64,
+    /// (Gr·τ_rec − (Fy − 1)·τ_psc) / (τ_psc − τ_rec).
+    pub kxy: f64,
+}
+
 impl Tsodyks {
-    /// Process a presynaptic spike at time `t` (ms, the stamp time); returns the delivered
-    /// weight w·Δy.
+    /// The factors for interval `h` (ms) with this synapse's time constants.
     #[inline]
-    pub fn on_spike(&mut self, t: f64) -> f64 {
-        let h = t - self.t_last;
+    pub fn factors(&self, h: f64) -> Factors {
         let fu = if self.tau_fac == 0.0 { 0.0 } else { (-h / self.tau_fac).exp() };
         let fy = (-h / self.tau_psc).exp();
         let gr = (-h / self.tau_rec).exp_m1();
         let kxy = (gr * self.tau_rec - (fy - 1.0) * self.tau_psc) / (self.tau_psc - self.tau_rec);
+        Factors { fu, fy, gr, kxy }
+    }
+
+    /// Whether `other` has bit-identical time constants (so identical [`Factors`] for a Δ).
+    #[inline]
+    pub fn same_taus(&self, other: &Tsodyks) -> bool {
+        self.tau_fac.to_bits() == other.tau_fac.to_bits()
+            && self.tau_psc.to_bits() == other.tau_psc.to_bits()
+            && self.tau_rec.to_bits() == other.tau_rec.to_bits()
+    }
+
+    /// Process a presynaptic spike at time `t` (ms, the stamp time); returns the delivered
+    /// weight w·Δy.
+    #[inline]
+    pub fn on_spike(&mut self, t: f64) -> f64 {
+        let f = self.factors(t - self.t_last);
+        self.on_spike_with(t, &f)
+    }
+
+    /// [`Tsodyks::on_spike`] with the factors of Δ = t − t_last already computed.
+    #[inline]
+    pub fn on_spike_with(&mut self, t: f64, f: &Factors) -> f64 {
         let z = 1.0 - self.x - self.y;
-        self.u *= fu;
-        self.x += kxy * self.y - gr * z;
-        self.y *= fy;
+        self.u *= f.fu;
+        self.x += f.kxy * self.y - f.gr * z;
+        self.y *= f.fy;
         self.u += self.big_u * (1.0 - self.u);
         let dy = self.u * self.x;
         self.x -= dy;
