@@ -43,9 +43,65 @@ impl Ring {
     }
 }
 
+/// Spike input as sparse per-slot event lists (same power-of-two slot ring as [`Ring`]): an event
+/// for slot k is appended to list k; in step k the list is added, in arrival order, into the
+/// neurons' zeroed input array and cleared. Each neuron's input is then 0.0 + w₁ + w₂ + … in the
+/// order the dense ring slot would have received them, so the sums are bit-identical to
+/// [`Ring`]'s, while memory and per-step work scale with the events in flight instead of
+/// neurons × slots (a 10,000-neuron liquid with 200 ms delays needs 164 MB of dense ring).
+/// Lists keep their capacity, so after the first few slot cycles the loop allocates nothing.
+#[derive(Debug, Clone)]
+pub struct EventRing {
+    slots: Vec<Vec<(u32, f64)>>,
+    mask: u64,
+}
+
+impl EventRing {
+    /// A ring that holds events up to `max_delay` steps ahead.
+    pub fn new(max_delay: u64) -> Self {
+        let slots = (max_delay as usize + 1).next_power_of_two();
+        EventRing { slots: vec![Vec::new(); slots], mask: slots as u64 - 1 }
+    }
+
+    /// Add `w` for `target` into the slot of `step`.
+    #[inline(always)]
+    pub fn add(&mut self, step: u64, target: usize, w: f64) {
+        self.slots[(step & self.mask) as usize].push((target as u32, w));
+    }
+
+    /// Add the events of `step`'s slot into `input` (indexed by target) and clear the slot.
+    #[inline(always)]
+    pub fn drain_into(&mut self, step: u64, input: &mut [f64]) {
+        let slot = &mut self.slots[(step & self.mask) as usize];
+        for &(t, w) in slot.iter() {
+            input[t as usize] += w;
+        }
+        slot.clear();
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn event_ring_sums_like_the_dense_ring() {
+        // 1.0 + 1.1e-16 + 1.1e-16 = 1.0 in arrival order, 1.0000000000000002 the other way
+        let mut dense = Ring::new(3, 10);
+        let mut sparse = EventRing::new(10);
+        for (step, t, w) in [(5u64, 1usize, 1.0), (5, 1, 1.1e-16), (21, 1, 1.1e-16), (5, 2, -0.0), (15, 0, 3.0)] {
+            dense.add(step, t, w);
+            sparse.add(step, t, w);
+        }
+        let mut input = vec![0.0; 3];
+        sparse.drain_into(21, &mut input);
+        let want: Vec<u64> = dense.row_mut(5).iter().map(|x| x.to_bits()).collect();
+        assert_eq!(input.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), want);
+        assert_eq!(input[1], 1.0);
+        let mut again = vec![0.0; 3];
+        sparse.drain_into(5, &mut again);
+        assert_eq!(again, vec![0.0; 3], "drained slots are empty");
+    }
 
     #[test]
     fn slots_wrap_and_accumulate() {

@@ -25,7 +25,7 @@ use std::collections::BinaryHeap;
 use super::izhikevich;
 use super::network::Network;
 use super::poisson::Trains;
-use super::ring::Ring;
+use super::ring::EventRing;
 use super::current_input::CurrentInput;
 use super::step_current::StepCurrent;
 use super::time::{stamp_ms, H};
@@ -174,7 +174,8 @@ fn simulate_body<T: Trains, O: Observer>(net: &Network, n_steps: u64, gens: &[St
     let mut v = vec![p.v_init; n_pad];
     let mut u = vec![net.u_init.value(); n_pad];
     let mut cur = vec![0.0f64; n_pad];
-    let mut spike_ring = Ring::new(n_pad, net.max_delay);
+    let mut spike_ring = EventRing::new(net.max_delay);
+    let mut s_in = vec![0.0f64; n_pad];
     let mut tso = net.tsodyks.clone();
     let mut currents = CurrentInput::new(&net.currents, gens);
     let mut fired: Vec<u32> = Vec::with_capacity(n);
@@ -219,7 +220,8 @@ fn simulate_body<T: Trains, O: Observer>(net: &Network, n_steps: u64, gens: &[St
         }
         // 3. neurons (§1.2), then a scan of the (rare) spike flags: 8 flag bytes as one word,
         // its set bytes found with trailing_zeros (ascending, so padding comes last)
-        if izhikevich::step_all(&p, H, &mut v, &mut u, &cur, spike_ring.row_mut(m), &mut spk) {
+        spike_ring.drain_into(m, &mut s_in);
+        if izhikevich::step_all(&p, H, &mut v, &mut u, &cur, &mut s_in, &mut spk) {
             let (blocks, _) = spk.as_chunks::<8>();
             'scan: for (b, flags) in blocks.iter().enumerate() {
                 let mut word = u64::from_le_bytes(*flags);
