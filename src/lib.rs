@@ -29,6 +29,7 @@ pub mod report;
 pub mod reservoir;
 pub mod scenario;
 pub mod seed;
+pub mod sim;
 pub mod snn;
 
 pub use error::{Error, Result};

@@ -17,6 +17,8 @@ pub struct ModelSpec {
 pub static REGISTRY: &[ModelSpec] = &[
     super::identity::SPEC,
     super::lsm::SPEC,
+    super::esn::SPEC,
+    super::tdl::SPEC,
 ];
 
 /// The spec of a registered model.
