@@ -1,6 +1,14 @@
 //! The paper's LSM over 5000 patterns (300 s biological, 3,000,010 steps; NEST 3.10 ≈ 6.2 s
 //! CPU, goal ≤ 0.15 s), and larger liquids (1,000 and 10,000 neurons, fewer patterns) for the
 //! per-step cost. Run: `OPENBLAS_NUM_THREADS=1 cargo bench --bench lsm_paper -- --noplot`.
+//!
+//! Cost model (measured on the shared 2-core machine, load ≈ 2.5, branch `perf`): paper network
+//! ≈ 87 ns per step (30 neurons padded to 32 = four AVX-512 vectors, 0.89 spike deliveries per
+//! step; the floor is the neuron update's ≈ 13-operation dependency chain per step); 1,012
+//! neurons ≈ 3.2 µs per step (59 deliveries); 10,012 neurons ≈ 44 µs per step (602 deliveries).
+//! Past a few hundred neurons the cost grows with the spike deliveries (tsodyks: three libm
+//! exp/expm1 per synapse and spike, shared by consecutive synapses of one class) and the noise
+//! heap (O(log trains) per event), not with the neuron count (≈ 0.1 ns per neuron update).
 
 use std::time::Duration;
 
