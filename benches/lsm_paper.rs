@@ -8,7 +8,8 @@
 //! neurons ≈ 3.2 µs per step (59 deliveries); 10,012 neurons ≈ 44 µs per step (602 deliveries).
 //! Past a few hundred neurons the cost grows with the spike deliveries (tsodyks: three libm
 //! exp/expm1 per synapse and spike, shared by consecutive synapses of one class) and the noise
-//! heap (O(log trains) per event), not with the neuron count (≈ 0.1 ns per neuron update).
+//! heap (O(log trains) per event, 10 % at 10k); the vectorised neuron pass (≈ 3 instructions per
+//! neuron and step) is a minor part. perf: simulate ≈ 71 %, libm exp ≈ 13 %, heap ≈ 7–10 %.
 
 use std::time::Duration;
 
