@@ -121,6 +121,31 @@ pub fn step_select(p: &IzhParams, h: f64, v: &mut f64, u: &mut f64, i: f64, s: f
     spike
 }
 
+/// Neurons per block of the vectorised pass: the simulator pads its neuron arrays to a multiple
+/// of this (8 f64 = one AVX-512 register, two AVX2, four SSE2).
+pub const LANES: usize = 8;
+
+/// One step of every neuron: `v`, `u` updated in place, `s` (spike slot of this step) read and
+/// cleared, `i` the currents stored in the previous step; `fired[k]` = 1 if neuron k fired.
+/// Returns whether any neuron fired. All slices have the same length (best a multiple of
+/// [`LANES`], so that the vector loop has no remainder).
+///
+/// A branch-free loop over zipped slices (no bounds checks), which the loop vectoriser turns into
+/// vector code of the width the caller is compiled for (see [`super::sim`]). Every lane keeps
+/// [`step`]'s IEEE operations and their order (Rust never contracts to FMA nor reassociates),
+/// so the results are bit-identical to [`step`] at any width.
+#[inline(always)]
+pub fn step_all(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
+    let mut any = false;
+    for ((((v, u), &i), s), f) in v.iter_mut().zip(u.iter_mut()).zip(i).zip(s.iter_mut()).zip(fired.iter_mut()) {
+        let spike = step_select(p, h, v, u, i, *s);
+        *s = 0.0;
+        *f = spike as u8;
+        any |= spike;
+    }
+    any
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
