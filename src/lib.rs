@@ -20,6 +20,7 @@
 //! ```
 
 pub mod atomic_file;
+pub mod cpu_time;
 pub mod data;
 pub mod error;
 pub mod experiment;

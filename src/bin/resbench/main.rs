@@ -1,5 +1,6 @@
 //! `resbench`: the command-line front end. Each command is a few lines calling the library.
 
+mod cmd_export_lsm;
 mod cmd_grid;
 mod cmd_list;
 mod cmd_replay;
@@ -9,6 +10,7 @@ mod cmd_run;
 mod cmd_search;
 mod cmd_simulate;
 mod cmd_synthetic;
+mod cmd_time;
 
 use clap::{Parser, Subcommand};
 
@@ -40,6 +42,10 @@ enum Command {
     Report(cmd_report::Args),
     /// Search the best model of a kind under a neuron budget (the accuracy–efficiency frontier).
     Search(cmd_search::Args),
+    /// Export the LSM of a seed with a dataset's inputs and noise as a NEST network directory.
+    ExportLsm(cmd_export_lsm::Args),
+    /// Time one model's state computation (best-of-R CPU seconds).
+    Time(cmd_time::Args),
 }
 
 fn main() {
@@ -54,6 +60,8 @@ fn main() {
         Command::Grid(a) => cmd_grid::main(a),
         Command::Report(a) => cmd_report::main(a),
         Command::Search(a) => cmd_search::main(a),
+        Command::ExportLsm(a) => cmd_export_lsm::main(a),
+        Command::Time(a) => cmd_time::main(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

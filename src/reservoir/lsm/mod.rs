@@ -30,6 +30,7 @@
 //!   states. The step loop allocates nothing.
 
 pub mod build;
+pub mod export;
 pub mod params;
 
 use ndarray::{Array2, ArrayView2};
