@@ -1,17 +1,32 @@
-//! CPU time of the calling thread, for the timings the peer comparison prints
-//! (`resbench export-lsm`, `resbench time`): on Linux the first field of
-//! `/proc/thread-self/schedstat` (nanoseconds on the CPU, scheduler accounting), else the
-//! wall clock since the first call (the timed code is single-threaded, so the two agree up to
-//! preemption).
+//! CPU time of the process (all threads), for the timings the peer comparison prints
+//! (`resbench export-lsm`, `resbench time`): on 64-bit Linux `clock_gettime(CLOCK_PROCESS_CPUTIME_ID)`
+//! (nanosecond resolution; `/proc/*/schedstat` is only updated at ticks and context switches,
+//! too coarse for millisecond runs), else the wall clock since the first call.
 
 use std::sync::OnceLock;
 use std::time::Instant;
 
-/// Seconds of CPU time used by this thread so far (monotonic).
-pub fn thread_cpu_seconds() -> f64 {
-    if let Ok(s) = std::fs::read_to_string("/proc/thread-self/schedstat") {
-        if let Some(ns) = s.split_whitespace().next().and_then(|v| v.parse::<u64>().ok()) {
-            return ns as f64 * 1e-9;
+#[cfg(all(target_os = "linux", target_pointer_width = "64"))]
+mod sys {
+    #[repr(C)]
+    pub struct Timespec {
+        pub tv_sec: i64,
+        pub tv_nsec: i64,
+    }
+    pub const CLOCK_PROCESS_CPUTIME_ID: i32 = 2;
+    extern "C" {
+        pub fn clock_gettime(clk: i32, ts: *mut Timespec) -> i32;
+    }
+}
+
+/// Seconds of CPU time used by this process so far (monotonic).
+pub fn cpu_seconds() -> f64 {
+    #[cfg(all(target_os = "linux", target_pointer_width = "64"))]
+    {
+        let mut ts = sys::Timespec { tv_sec: 0, tv_nsec: 0 };
+        // SAFETY: clock_gettime (libc, linked by std) writes one timespec through a valid pointer.
+        if unsafe { sys::clock_gettime(sys::CLOCK_PROCESS_CPUTIME_ID, &mut ts) } == 0 {
+            return ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9;
         }
     }
     static START: OnceLock<Instant> = OnceLock::new();
@@ -20,9 +35,9 @@ pub fn thread_cpu_seconds() -> f64 {
 
 /// CPU seconds `f` takes on this thread, with its result.
 pub fn measure<T>(f: impl FnOnce() -> T) -> (T, f64) {
-    let t0 = thread_cpu_seconds();
+    let t0 = cpu_seconds();
     let out = f();
-    (out, thread_cpu_seconds() - t0)
+    (out, cpu_seconds() - t0)
 }
 
 #[cfg(test)]
@@ -31,9 +46,9 @@ mod tests {
 
     #[test]
     fn monotonic_and_counts_work() {
-        let a = thread_cpu_seconds();
-        let (x, dt) = measure(|| (0..2_000_000u64).fold(0u64, |s, v| s.wrapping_add(v * v)));
+        let a = cpu_seconds();
+        let (x, dt) = measure(|| (0..2_000_000u64).fold(0u64, |s, v| std::hint::black_box(s.wrapping_add(v * v))));
         assert!(x > 0);
-        assert!(dt >= 0.0 && thread_cpu_seconds() >= a);
+        assert!(dt > 0.0 && cpu_seconds() >= a);
     }
 }

@@ -32,9 +32,10 @@ fi
 
 echo "== cargo build --release"
 cargo build --release -q
-RB=${CARGO_TARGET_DIR:-target}/release/resbench
-
 mkdir -p "$OUT"
+# a private copy: a shared CARGO_TARGET_DIR may be rebuilt from another checkout meanwhile
+cp "${CARGO_TARGET_DIR:-target}/release/resbench" "$OUT/resbench"
+RB="$OUT/resbench"
 echo "== export the paper LSM (seed 1, $PATTERNS patterns of $DATASET) to $OUT/lsm"
 "$RB" export-lsm --dataset "$DATASET" --patterns "$PATTERNS" --seed 1 --out "$OUT/lsm" | tee "$OUT/export.txt"
 RB_LSM=$(awk '/^resbench_lsm_cpu_s/ {print $2}' "$OUT/export.txt")
@@ -66,7 +67,7 @@ RB_ESN=$(awk '/^resbench_time_cpu_s/ {print $2}' "$OUT/esn.txt")
 BIO=$("$PY" -c "import json; m=json.load(open('$OUT/lsm/meta.json')); print(round(m['t_sim_ms']/1000, 3))")
 CPU=$(grep -m1 "model name" /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 echo
-echo "## resbench vs peers — $(date -u +%Y-%m-%d), $(nproc) cores, $CPU, single-threaded"
+echo "## resbench vs peers — $(date -u +%Y-%m-%d), nproc $(nproc) ($(grep -c ^processor /proc/cpuinfo) in /proc/cpuinfo), $CPU, single-threaded"
 echo "LSM: paper network 12 enc + 14 E + 4 I, seed 1, $PATTERNS patterns = $BIO s biological; ESN: 100 units, 5000 steps"
 "$PY" - "$NEST_REPLAY" "$NEST_POISSON" "$RB_LSM" "$RPY_MS" "$RB_ESN" <<'PYEOF'
 import sys
