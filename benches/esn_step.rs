@@ -6,6 +6,8 @@
 //! Per-step time = reported time / steps; the `thrpt` of the mat-vec group is in FLOP/s
 //! (2 · rows · cols per mat-vec).
 
+mod common;
+
 use std::hint::black_box;
 use std::os::raw::c_int;
 use std::time::Duration;
@@ -142,5 +144,9 @@ fn tdl(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, esn_100, matvec_100, sweep, tdl);
+criterion_group! {
+    name = benches;
+    config = common::criterion();
+    targets = esn_100, matvec_100, sweep, tdl
+}
 criterion_main!(benches);

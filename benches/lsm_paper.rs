@@ -11,6 +11,8 @@
 //! heap (O(log trains) per event, 10 % at 10k); the vectorised neuron pass (≈ 3 instructions per
 //! neuron and step) is a minor part. perf: simulate ≈ 71 %, libm exp ≈ 13 %, heap ≈ 7–10 %.
 
+mod common;
+
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -44,5 +46,9 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    config = common::criterion();
+    targets = bench
+}
 criterion_main!(benches);

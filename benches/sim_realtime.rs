@@ -3,6 +3,8 @@
 //! reported in "elements" = simulated milliseconds, so criterion's elem/s ÷ 1000 is the
 //! real-time factor.
 
+mod common;
+
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use resbench::sim::{generate, SimConfig, Terrain};
 
@@ -16,5 +18,9 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    config = common::criterion();
+    targets = bench
+}
 criterion_main!(benches);
