@@ -21,10 +21,10 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Fraction of samples (from the start) used for training.
-    #[arg(long, default_value_t = 0.8)]
+    #[arg(long, default_value_t = 0.8, allow_negative_numbers = true)]
     train_frac: f64,
     /// Readout ridge k (≥ 0; 0 = least squares).
-    #[arg(long, default_value_t = Ridge::default().ridge)]
+    #[arg(long, default_value_t = Ridge::default().ridge, allow_negative_numbers = true)]
     ridge: f64,
 }
 
