@@ -50,6 +50,11 @@ fn std(v: &[f64]) -> f64 {
 
 /// Pearson R of two equal-length sequences (0 if either is constant).
 pub fn pearson(a: ArrayView1<f64>, b: ArrayView1<f64>) -> f64 {
+    // exactly constant (the mean's rounding would otherwise leave a spurious ±1e-16 covariance)
+    let constant = |v: ArrayView1<f64>| v.iter().all(|x| *x == v[0]);
+    if a.is_empty() || constant(a) || constant(b) {
+        return 0.0;
+    }
     let ma = mean(a.iter().copied());
     let mb = mean(b.iter().copied());
     let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
