@@ -32,16 +32,10 @@ fi
 
 mkdir -p "$OUT"
 RB="$OUT/resbench"
-# build, then take a private copy of the binary: a CARGO_TARGET_DIR shared with other checkouts
-# may be overwritten by their builds meanwhile, so retry until the copy has our commands
-for try in 1 2 3 4 5; do
-    echo "== cargo build --release"
-    cargo build --release -q
-    cp "${CARGO_TARGET_DIR:-target}/release/resbench" "$RB"
-    if "$RB" export-lsm --help >/dev/null 2>&1 && "$RB" time --help >/dev/null 2>&1; then break; fi
-    [ "$try" = 5 ] && { echo "resbench binary lacks export-lsm/time" >&2; exit 1; }
-    touch src/bin/resbench/main.rs
-done
+# build, then run a private copy of the binary (immune to other builds in a shared target dir)
+echo "== cargo build --release"
+cargo build --release -q
+cp "${CARGO_TARGET_DIR:-target}/release/resbench" "$RB"
 echo "== export the paper LSM (seed 1, $PATTERNS patterns of $DATASET) to $OUT/lsm"
 "$RB" export-lsm --dataset "$DATASET" --patterns "$PATTERNS" --seed 1 --out "$OUT/lsm" | tee "$OUT/export.txt"
 RB_LSM=$(awk '/^resbench_lsm_cpu_s/ {print $2}' "$OUT/export.txt")
