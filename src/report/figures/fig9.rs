@@ -8,7 +8,7 @@ use crate::error::Result;
 use crate::report::plot::{line_panel, placeholder, svg};
 use crate::scenario::Scenario;
 
-use super::{leg_series, trace, GRF_AXIS, TIME_AXIS};
+use super::{head, leg_series, trace, GRF_AXIS, TIME_AXIS, VIEW_SAMPLES};
 
 /// Draw `fig9_slopes.svg` for `terrains`.
 pub fn draw(out: &Path, model: &str, terrains: &[String], path: &Path) -> Result<()> {
@@ -24,7 +24,14 @@ pub fn draw(out: &Path, model: &str, terrains: &[String], path: &Path) -> Result
     let fl = Leg::FL.index();
     svg(path, (1200, 420 * traces.len() as u32), |root| {
         for (area, (t, tr)) in root.split_evenly((traces.len(), 1)).iter().zip(&traces) {
-            line_panel(area, &format!("FL leg, {t} terrain, test ({model})"), TIME_AXIS, GRF_AXIS, &leg_series(tr, fl, "test"), None)?;
+            line_panel(
+                area,
+                &format!("FL leg, {t} terrain, first {VIEW_SAMPLES} test samples ({model})"),
+                TIME_AXIS,
+                GRF_AXIS,
+                &head(leg_series(tr, fl, "test"), VIEW_SAMPLES),
+                None,
+            )?;
         }
         Ok(())
     })

@@ -26,6 +26,18 @@ pub fn leg_series(tr: &Trace, l: usize, part: &str) -> Vec<Series> {
     ]
 }
 
+/// Test samples shown by the trace figures 8 and 9 (10 s at 50 ms, so each step stays visible;
+/// the metrics cover the whole test set).
+pub const VIEW_SAMPLES: usize = 200;
+
+/// The first `n` points of each series.
+pub fn head(mut series: Vec<Series>, n: usize) -> Vec<Series> {
+    for s in &mut series {
+        s.points.truncate(n);
+    }
+    series
+}
+
 /// Read a trace if its file exists.
 pub fn trace(out: &Path, name: &str) -> Result<Option<Trace>> {
     let p = out.join("traces").join(name);
