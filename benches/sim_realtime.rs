@@ -12,7 +12,6 @@ fn bench(c: &mut Criterion) {
     let cfg = SimConfig::new(Terrain::Flat, 200, 1);
     let sim_ms = (cfg.duration_s() * 1000.0).round() as u64;
     let mut g = c.benchmark_group("sim_realtime");
-    g.sample_size(10);
     g.throughput(Throughput::Elements(sim_ms));
     g.bench_function("flat_13s_simulated", |b| b.iter(|| generate(&cfg, |_| {}).unwrap()));
     g.finish();

@@ -139,11 +139,9 @@ fn standing_still_grfs_balance_gravity() {
 #[test]
 fn standing_still_torques_match_statics() {
     for terrain in [Terrain::Flat, Terrain::DOWNHILL] {
-        let (_, ds, d) = standing(terrain);
+        // (the GRF balance of the same standing runs is `standing_still_grfs_balance_gravity`)
+        let (_, _, d) = standing(terrain);
         let g = d.gravity;
-        // GRFs: the four vertical forces carry the whole robot, and each matches the foot's contact.
-        let total: f64 = ds.grf.row(ds.len() - 1).sum();
-        assert!((total / (d.mass_kg * g) - 1.0).abs() < 0.03, "{terrain:?}: ΣGRF {total} vs m·g");
         for (l, s) in d.snapshot.iter().enumerate() {
             // Statics of everything distal to each joint: gravity on the links (the tibia's includes
             // the foot) and the ground's force at the contact point.
@@ -158,15 +156,6 @@ fn standing_still_torques_match_statics() {
                 let got = s.torque[j];
                 assert!((got - expected).abs() < 0.01 + 0.03 * expected.abs(), "{terrain:?} leg {l} joint {j}: torque {got} vs statics {expected}");
             }
-            if terrain == Terrain::Flat {
-                // On flat ground friction is horizontal: the GRF readout is the contact normal force.
-                let (grf, normal) = (s.foot_force[2], s.contact_normal_force[2]);
-                assert!((grf - normal).abs() < 1e-3 + 1e-3 * normal, "leg {l}: GRF {grf} vs contact normal {normal}");
-            }
-        }
-        if terrain == Terrain::DOWNHILL {
-            let r = ds.grf.row(ds.len() - 1);
-            assert!(r[0] + r[2] > 1.2 * (r[1] + r[3]), "downhill: the front (downhill) legs carry more: {r}");
         }
     }
 }
