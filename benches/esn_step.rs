@@ -1,4 +1,4 @@
-//! ESN step cost (issue 5 "Speed"): 100 units, 12 inputs, 5000 steps; the machine's dense
+//! ESN step cost (docs/models.md §3): 100 units, 12 inputs, 5000 steps; the machine's dense
 //! matrix–vector throughput at that size (OpenBLAS `dgemv`, this crate's kernel, ndarray's
 //! `dot`); tanh alone; a sweep over 50 – 1 600 units with dense and sparse (SELL-8) W; the `tdl` baseline.
 //!

@@ -1,4 +1,4 @@
-//! Readout and whole-trial cost (issue 7): ridge fit against state size (4000 samples × p states
+//! Readout and whole-trial cost (docs/protocol.md §5–6): ridge fit against state size (4000 samples × p states
 //! → 4 outputs, p = 12 … 800), and one full trial (encode → reservoir → ridge → metrics) of each
 //! baseline model and of the paper LSM on the committed flat dataset (5000 samples).
 //!

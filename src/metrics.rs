@@ -1,4 +1,4 @@
-//! Metrics per leg and averaged over the four legs (DESIGN.md "Protocol: Metrics"), in the units
+//! Metrics per leg and averaged over the four legs (docs/protocol.md §9), in the units
 //! of the min–max-scaled targets ([0, 1] on training data):
 //!
 //! ```text

@@ -1,4 +1,4 @@
-//! The accuracy–efficiency frontier (issue 9) on configs/quick.toml's `[frontier]`: same seed →
+//! The accuracy–efficiency frontier (docs/protocol.md §11) on configs/quick.toml's `[frontier]`: same seed →
 //! same search trajectory and frontier files whatever the thread count (and another seed → another
 //! trajectory); `resbench report` redraws them from the results store alone; the search's best
 //! LSM beats the paper's default LSM on validation, the latter computed here independently of the

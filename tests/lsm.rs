@@ -1,5 +1,5 @@
 //! The `lsm` reservoir: contract, determinism per seed, parameter validation, the paper's
-//! figures of the default network (lsm-semantics §2).
+//! figures of the default network (docs/nest-semantics.md §2.1).
 
 use ndarray::Array2;
 use rand::{RngExt, SeedableRng};
@@ -53,14 +53,14 @@ fn validation_names_the_field() {
 
 #[test]
 fn default_network_behaves_as_the_reference() {
-    // §2: E neurons fire at the sum of the rates of the encoders reaching them; each encoder hits
+    // §2.1: E neurons fire at the sum of the rates of the encoders reaching them; each encoder hits
     // exactly one E neuron (out-degree int(0.1·14) = 1); encoders at 25 pA ≈ 164 Hz.
     let m = Lsm::new(LsmParams::default(), 3).unwrap();
     let x = Array2::from_elem((100, 12), 25.0);
     let rec = m.run_recorded(x.view()).unwrap();
     assert_eq!(m.network().statics().len(), 12);
     for i in 0..12 {
-        // §2: encoders 152–163 Hz for inputs centred on 25 pA (50 ms on, 10 ms off)
+        // §2.1: encoders 152–163 Hz for inputs centred on 25 pA (50 ms on, 10 ms off)
         assert!((150.0..166.0).contains(&rec.rates_hz[i]), "enc{i}: {}", rec.rates_hz[i]);
     }
     let mut reach = vec![0usize; 14];

@@ -1,4 +1,4 @@
-//! The NEST 3.10 reference run (tests/fixtures/nest-replay-n200, lsm-semantics §1.11): the same
+//! The NEST 3.10 reference run (tests/fixtures/nest-replay-n200, docs/nest-semantics.md §2.3): the same
 //! library code as `resbench replay` must reproduce every spike, V_m/U_m bit for bit, the states
 //! within 1e-12 and the final tsodyks states bit for bit.
 

@@ -1,4 +1,4 @@
-//! Numerical guards (issue 8): an entirely silent liquid is reported as silent with finite
+//! Numerical guards (docs/protocol.md §6, §9): an entirely silent liquid is reported as silent with finite
 //! metrics (R defined as 0), never NaN; rank-deficient states still give a finite readout.
 
 use std::path::Path;

@@ -1,4 +1,4 @@
-//! The `Reservoir` contract, checked for every registered variant (DESIGN.md "The core trait"):
+//! The `Reservoir` contract, checked for every registered variant (docs/models.md §1):
 //! a variant added to the registry is covered here without editing this file.
 //!
 //! For each model built with its defaults: states are n × state_dim and finite; a second run and

@@ -1,4 +1,4 @@
-//! Engine checks against independent references: NEST's f–I curve (lsm-semantics §2), the
+//! Engine checks against independent references: NEST's f–I curve (docs/nest-semantics.md §2.1), the
 //! closed-form response of the 3-state Tsodyks model, and the statistics of connection rules,
 //! Poisson trains and redraw distributions.
 
@@ -28,7 +28,7 @@ fn encoder_rate(pa: f64) -> f64 {
 
 #[test]
 fn encoder_f_i_curve_matches_nest() {
-    // NEST 3.10 reference table (§2): 25 pA → 164.0 Hz, 50 pA → 339.3 Hz, 3 pA → 0 Hz.
+    // NEST 3.10 reference table (§2.1): 25 pA → 164.0 Hz, 50 pA → 339.3 Hz, 3 pA → 0 Hz.
     for (pa, hz) in [(25.0, 164.0), (50.0, 339.3), (3.0, 0.0), (10.0, 52.3)] {
         let r = encoder_rate(pa);
         assert!((r - hz).abs() <= 0.1, "{pa} pA: {r} Hz, NEST {hz} Hz");

@@ -140,7 +140,7 @@ def main():
         f.write("index,step,time_ms\n")
         for step, idx in spikes:
             f.write(f"{idx},{step},{round(step * h, 10)}\n")
-    # liquid states of the E neurons (lsm-semantics §1.11 step 3), integer step grid
+    # liquid states of the E neurons (docs/nest-semantics.md §1.9), integer step grid
     n_win = round(window / h)
     e_spikes = [[] for _ in range(n_e)]
     for step, idx in spikes:

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Side-by-side timing of resbench against NEST 3.10 (the paper's LSM) and ReservoirPy 0.4 (an ESN
-# of the same size as benches/esn_step.rs). Optional, not part of CI (issue 7 item 3).
+# of the same size as benches/esn_step.rs). Optional, not part of CI.
 #
 #   scripts/peers/run.sh                 # from the repository root
 #   VENV=/path/to/venv PATTERNS=5000 OUT=/tmp/resbench-peers scripts/peers/run.sh

@@ -1,5 +1,5 @@
 //! The in-memory dataset: one row per sample (50 ms in the paper), time in s, 12 joint torques
-//! in N·m, 4 vertical GRFs in N (DESIGN.md "Dataset schema").
+//! in N·m, 4 vertical GRFs in N (docs/protocol.md §1).
 
 use ndarray::{s, Array1, Array2};
 use std::path::PathBuf;

@@ -1,4 +1,4 @@
-//! Input encodings (DESIGN.md "Protocol: Inputs"). Every model receives the same physical
+//! Input encodings (docs/protocol.md §3). Every model receives the same physical
 //! torques and says how it wants them scaled; the scale is fitted on the training torques only.
 //!
 //! Symmetric encoding of channel c with training scale s_c = max_t |τ_c(t)| (train part):

@@ -1,4 +1,4 @@
-//! Per-leg min–max target scaling fitted on the training part (DESIGN.md "Protocol: Targets"):
+//! Per-leg min–max target scaling fitted on the training part (docs/protocol.md §4):
 //! y' = (y − min_train) / (max_train − min_train), so training GRFs span [0, 1] and every metric
 //! is in those units. A leg whose training GRF is constant gets span 1.
 

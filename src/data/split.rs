@@ -1,4 +1,4 @@
-//! The chronological split shared by every model (DESIGN.md "Protocol"): the first
+//! The chronological split shared by every model (docs/protocol.md §2): the first
 //! `train_frac` of the samples train, the rest test; optionally the last `val_frac` of the
 //! training part is held out as a validation tail for hyperparameter selection (never the test).
 

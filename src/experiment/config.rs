@@ -37,12 +37,12 @@ pub struct Config {
     /// Which trials produce the time-series figures.
     #[serde(default)]
     pub figures: Figures,
-    /// Accuracy–efficiency frontier: searches under neuron budgets (issue 9).
+    /// Accuracy–efficiency frontier: searches under neuron budgets (docs/protocol.md §11).
     #[serde(default)]
     pub frontier: Option<super::frontier_config::FrontierConfig>,
 }
 
-/// The protocol (DESIGN.md "Protocol").
+/// The protocol (docs/protocol.md §2, §6–7, §10).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Protocol {

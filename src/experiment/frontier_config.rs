@@ -1,4 +1,4 @@
-//! The `[frontier]` section of an experiment config (issue 9): which models are searched at
+//! The `[frontier]` section of an experiment config (docs/protocol.md §11): which models are searched at
 //! which neuron budgets, with how many trials and successive-halving rungs, on which datasets,
 //! and which reference models (the paper's LSM, the `tdl` baseline) are marked on the frontier.
 //!

@@ -1,9 +1,9 @@
-//! Search spaces of the frontier (issue 9): for each searchable kind, the parameters that change
+//! Search spaces of the frontier (docs/protocol.md §11): for each searchable kind, the parameters that change
 //! the model's regime, sampled under a neuron budget N. Every value is rounded to three
 //! significant digits (integers exactly) so that the canonical params, and so the trial keys,
 //! stay short and stable. The readout ridge is sampled too (log-uniform) for every kind.
 //!
-//! LSM (lsm-semantics §1.10 knobs; budget: n_exc + n_inh = N):
+//! LSM (docs/models.md §2.5 knobs; budget: n_exc + n_inh = N):
 //!
 //! | parameter | distribution |
 //! |---|---|

@@ -1,4 +1,4 @@
-//! One trial, the protocol every model goes through identically (DESIGN.md "Protocol"):
+//! One trial, the protocol every model goes through identically (docs/protocol.md §5):
 //!
 //! 1. torques are copied and the scenario's faults applied in physical units (N·m);
 //! 2. the model's encoding is fitted on the *fault-free* training torques and applied;

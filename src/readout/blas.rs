@@ -1,5 +1,5 @@
 //! OpenBLAS threading. Debian's threaded OpenBLAS, called from inside rayon worker threads,
-//! overflows their stacks in `dgetrf_parallel` (crates.md "Pitfalls"). Parallelism comes from
+//! overflows their stacks in `dgetrf_parallel` (a SIGSEGV, docs/protocol.md §6). Parallelism comes from
 //! rayon over trials, so OpenBLAS is set to one thread, once, before the first solve.
 
 use std::sync::Once;

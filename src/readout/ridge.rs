@@ -1,4 +1,4 @@
-//! Ridge regression readout, eq. (6) of the paper with a bias column (lsm-semantics §1.9):
+//! Ridge regression readout, eq. (6) of the paper with a bias column (docs/protocol.md §6):
 //!
 //! ```text
 //! X̃ = [X | 1]                       (n × (p+1)), the bias is regularised too (IGITUGraz)

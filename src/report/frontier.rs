@@ -1,4 +1,4 @@
-//! The accuracy–efficiency frontier (issue 9), from the results store alone: the search
+//! The accuracy–efficiency frontier (docs/protocol.md §11), from the results store alone: the search
 //! trajectories (`frontier_search.csv`), the winners and references on test (`frontier.csv`),
 //! `fig_frontier.svg` and the REPORT.md section.
 //!

@@ -7,7 +7,7 @@
 //!
 //! `E`/`I` rows are spikes of liquid neuron `neuron` (E neurons first, as the LSM numbers them);
 //! `readout` rows are the times at which the state is read (neuron empty); `tau_ms` and
-//! `window_ms` carry the state's decay constant and window in `t_ms` (lsm-semantics §1.11:
+//! `window_ms` carry the state's decay constant and window in `t_ms` (docs/models.md §2.3:
 //! state_i(r) = Σ_{r−W < t_s < r} exp(−(r − t_s)/τ) over neuron i's spikes t_s).
 //!
 //! The LSM's recorded-run API fills a [`SpikeTrace`] through the harness's spike hook

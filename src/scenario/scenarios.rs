@@ -1,4 +1,4 @@
-//! The scenarios of the paper (DESIGN.md "Protocol: Faults"), as faults on absolute sample
+//! The scenarios of the paper (docs/protocol.md §8), as faults on absolute sample
 //! indices of one split:
 //!
 //! - `clean`: no fault (Table I);

@@ -1,6 +1,6 @@
 //! Harder conditions, all off by default: they make the trot less periodic or the sensing less
-//! clean, so that the benchmark can separate models a clean periodic trot cannot (robot.md
-//! "The task's difficulty").
+//! clean, so that the benchmark can separate models a clean periodic trot cannot (docs/robot.md
+//! "Gait" and "Sensing").
 //!
 //! - Torque sensor noise: each recorded torque sample gets independent Gaussian noise with
 //!   standard deviation σ = torque_noise_pct / 100 · servo_max_torque_nm (the servo's full

@@ -1,6 +1,6 @@
 //! The trot: one phase oscillator, a stance/swing foot trajectory per leg, inverse kinematics
 //! to the 12 joint targets, an amplitude ramp-in and slow speed and heading trims
-//! (robot.md "Gait"; the joint angles follow from kinematics.rs).
+//! (docs/robot.md "Gait"; the joint angles follow from kinematics.rs).
 //!
 //! ```text
 //! φ̇ = f(t)                                  (cycles/s; f = gait_frequency_hz × schedule factor)

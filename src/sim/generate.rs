@@ -1,4 +1,4 @@
-//! `generate`: run the robot and record a dataset (DESIGN.md "Dataset schema").
+//! `generate`: run the robot and record a dataset (docs/protocol.md §1).
 //!
 //! Time line: t = 0 the robot is placed `CLEARANCE_M` above the ground in its nominal pose;
 //! it stands for `stand_s`, ramps the gait in over `ramp_s`, and everything before `warmup_s`

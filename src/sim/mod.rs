@@ -1,5 +1,5 @@
 //! The dataset generator: a Lilibot-like quadruped trotting on rapier3d (the only module that
-//! uses rapier3d). Facts and the verified recipe: `shared/reference/robot.md`.
+//! uses rapier3d). The robot, servo, sensing, gait and terrain model: `docs/robot.md`.
 //!
 //! ```text
 //! params (SimParams) ─► robot (17 bodies, 12 servos, 4 foot sensors) on terrain (rotated ground)

@@ -1,8 +1,8 @@
 //! Every figure of the simulated robot, its servos, its gait and the integrator, in one struct.
 //!
 //! Each field says its default, its unit and where the figure comes from: a published value
-//! (robot.md "Lilibot" table: Sun, Xiong, Dai, Manoonpong 2020; the XM430-W350 data sheet), the
-//! verified rapier recipe (robot.md "rapier3d 0.36"), or "estimate" (from public parts lists and
+//! (docs/robot.md "Robot": Sun, Xiong, Dai, Manoonpong 2020; the XM430-W350 data sheet), the
+//! verified rapier recipe (docs/robot.md "Robot"), or "estimate" (from public parts lists and
 //! photos, not published). The sidecar of every generated dataset records the whole struct.
 
 use serde::{Deserialize, Serialize};
@@ -79,10 +79,10 @@ pub struct SimParams {
     pub hip1_command_rad: f64,
     /// Time standing still before the gait starts (default 0.5 s; estimate).
     pub stand_s: f64,
-    /// Amplitude ramp-in duration after standing (default 1.0 s; robot.md "Gait").
+    /// Amplitude ramp-in duration after standing (default 1.0 s; docs/robot.md "Gait").
     pub ramp_s: f64,
     /// Target forward speed, sets the stride S = v*·β/f (default 0.08 m/s, range [0, 0.3];
-    /// estimate: robot.md's ≈ 0.1 m/s). 0 makes the robot stand still.
+    /// estimate: ≈ 0.1 m/s, docs/robot.md "Gait"). 0 makes the robot stand still.
     pub target_speed_m_s: f64,
     /// Integral gain of the speed trim on the stride scale, per relative speed error
     /// (default 0.2 s⁻¹; estimate). 0 disables the trim.

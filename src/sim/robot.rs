@@ -1,4 +1,4 @@
-//! The Lilibot-like robot as rapier bodies and joints (robot.md "Lilibot" and "rapier3d 0.36").
+//! The Lilibot-like robot as rapier bodies and joints (docs/robot.md "Robot" and "Servos").
 //!
 //! 13 bodies: the trunk box and, per leg, hip link, femur and tibia; the foot sphere is a second
 //! collider of the tibia body (its mass adds to the tibia's). Per leg three revolute impulse

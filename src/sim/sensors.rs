@@ -1,6 +1,6 @@
 //! What the dataset records: 12 joint torques and 4 vertical GRFs, read from the solver each
 //! physics step and averaged over each sample window or taken at the sample time
-//! (robot.md "What the paper's sensors measured" and "rapier3d 0.36").
+//! (docs/robot.md "Sensing").
 //!
 //! - Joint torque (`motor_impulse`): the ForceBased motor's impulse of the last sub-step over
 //!   the sub-step length, τ = impulse · substeps / dt, signed as the torque the servo applies to
@@ -12,7 +12,7 @@
 //!   sub-step's (`warmstart_tangent_world`, on collider 1, one per manifold) × substeps; contact
 //!   recycling is off so that these are fresh every step. On flat ground friction
 //!   has no vertical part; on a slope the normal alone would sum to m·g·cos²θ and only normal
-//!   + friction balances m·g (robot.md "Vertical GRF on a slope"), as CoppeliaSim's tibia–foot
+//!   + friction balances m·g (docs/robot.md "Sensing"), as CoppeliaSim's tibia–foot
 //!   force sensor measures in statics (it differs from the contact force by the foot's own
 //!   weight and inertia, which the 0.01 kg foot makes ≲ 0.1 N).
 //! - Window: `mean` averages the per-step values over the sample window (the steps after the

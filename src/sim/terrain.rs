@@ -1,5 +1,5 @@
 //! Terrains: flat ground or a constant slope, made by rotating the ground collider about the
-//! world y axis so that world z stays vertical (gravity is −z everywhere; robot.md "Slopes").
+//! world y axis so that world z stays vertical (gravity is −z everywhere; docs/robot.md "Terrain").
 //!
 //! The robot walks along +x. A slope of s degrees (positive = uphill) is the plane
 //! z = tan(s)·x through the origin, i.e. the ground rotated by −s about +y: its normal is

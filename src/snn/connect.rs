@@ -1,4 +1,4 @@
-//! Connection rules (lsm-semantics §1.8) as small named objects. NEST's defaults hold: sources
+//! Connection rules (docs/nest-semantics.md §1.8) as small named objects. NEST's defaults hold: sources
 //! and targets are drawn **with replacement**, autapses and multapses are allowed. Each rule
 //! returns (source, target) pairs as indices into the source and target populations, in NEST's
 //! iteration order (per target for in-degree, per source for out-degree).

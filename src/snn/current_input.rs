@@ -1,4 +1,4 @@
-//! Event-driven input currents from step current generators (lsm-semantics §1.3, §1.2 "current
+//! Event-driven input currents from step current generators (docs/nest-semantics.md §1.3, §1.2 "current
 //! lag"), equivalent bit for bit to NEST's per-step current events through a ring buffer.
 //!
 //! NEST: generator g emits amp_g(k) in every step k; connection c (weight w_c, delay D_c) adds

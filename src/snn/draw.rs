@@ -1,4 +1,4 @@
-//! Random parameters (lsm-semantics §1.7), drawn per connection:
+//! Random parameters (docs/nest-semantics.md §1.7), drawn per connection:
 //!
 //! * [`Dist::Redraw`]: NEST 3 `redraw(normal(mean, std), min, max)`: draw again while v < min or
 //!   v > max (closed interval), error after 1000 redraws. ±∞ bounds are allowed (one-sided).

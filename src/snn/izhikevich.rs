@@ -1,4 +1,4 @@
-//! The `izhikevich` neuron as NEST 3.10 integrates it (lsm-semantics §1.2), with
+//! The `izhikevich` neuron as NEST 3.10 integrates it (docs/nest-semantics.md §1.2), with
 //! `consistent_integration = true` (forward Euler):
 //!
 //! ```text

@@ -1,4 +1,4 @@
-//! Readout states of the liquid (lsm-semantics §1.9 `_get_liquid_states`, §1.11 step 3), as an
+//! Readout states of the liquid (docs/nest-semantics.md §1.9), as an
 //! [`Observer`] filled during the run.
 //!
 //! For readout stamp R_k = first + k·interval and readout neuron i:

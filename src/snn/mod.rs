@@ -1,4 +1,4 @@
-//! A small spiking simulator with NEST 3.10's exact per-step semantics (lsm-semantics §1.1–1.8),
+//! A small spiking simulator with NEST 3.10's exact per-step semantics (docs/nest-semantics.md §1.1–1.10),
 //! enough for the paper's LSM and its variants.
 //!
 //! Layout, NEST style, one concern per file:
@@ -15,12 +15,12 @@
 //! | [`tsodyks`] | `tsodyks_synapse` (3-state Tsodyks–Uziel–Markram) | §1.6 |
 //! | [`draw`] | parameter draws: NEST-3 redraw normal, uniform, normal | §1.7 |
 //! | [`connect`] | connection rules: fixed in/out-degree, one-to-one, all-to-all | §1.8 |
-//! | [`network`] | the built network: CSR outgoing synapse lists, devices | §1.11 |
-//! | [`sim`] | the step loop and the [`sim::Observer`] hook (recording costs nothing when off) | §1.11 |
-//! | [`liquid_state`] | window-sum and last-spike (eq. 5) readout states | §1.9, §1.11.3 |
-//! | [`replay`] | load and re-run a NEST reference directory, compare everything | §2.3 fixture |
+//! | [`network`] | the built network: CSR outgoing synapse lists, devices | §1.10 |
+//! | [`sim`] | the step loop and the [`sim::Observer`] hook (recording costs nothing when off) | §1.9, §1.10 |
+//! | [`liquid_state`] | window-sum and last-spike (eq. 5) readout states | §1.9 |
+//! | [`replay`] | load and re-run a NEST reference directory, compare everything | §2.3 |
 //!
-//! Per step m (§1.11): devices emit (step currents into current slot m+D, Poisson events into
+//! Per step m (§1.10): devices emit (step currents into current slot m+D, Poisson events into
 //! spike slot m+d), every neuron updates from spike slot m and the current stored in step m−1,
 //! and the spikes of step m (stamp m+1) are delivered at once into slot m+d of their targets.
 //! Delivering at once instead of at the slice boundary is equivalent because every delay is at

@@ -1,4 +1,4 @@
-//! External spike trains into the network (lsm-semantics §1.5), through the [`Trains`] trait the
+//! External spike trains into the network (docs/nest-semantics.md §1.5), through the [`Trains`] trait the
 //! step loop pulls from: each external connection k (one target, weight, delay) has its own
 //! train of (emission step, multiplicity) events.
 //!

@@ -1,6 +1,6 @@
 //! Replay of a NEST reference directory (the format of `tests/fixtures/nest-replay-n200/`, see
 //! its README): build the network from `connections.csv`, drive the generators with `input.csv`
-//! on the protocol of `meta.json` (lsm-semantics §1.11), inject `noise_spikes.csv` through each
+//! on the protocol of `meta.json` (docs/models.md §2.2), inject `noise_spikes.csv` through each
 //! target's noise connection, run, and compare with NEST's outputs: `spikes.csv` (every index and
 //! stamp), `vm_first50ms.csv` (V_m/U_m bit for bit), `states.csv` / `states_last.csv` (within
 //! [`STATE_TOL`]) and `connections_final.csv` (tsodyks u, x, y bit for bit).
@@ -326,7 +326,7 @@ impl Case {
     }
 }
 
-/// The generators of the §1.11 protocol: pattern k switches generator c to X[k][c] at
+/// The generators of the LSM's stimulus protocol (docs/models.md §2.2): pattern k switches generator c to X[k][c] at
 /// t0 + k·interval and (gap "zero") to 0 at t0 + k·interval + length.
 pub fn protocol_generators(x: ndarray::ArrayView2<f64>, n_gen: usize, t0: f64, interval: f64, length: f64, hold: bool) -> Result<Vec<StepCurrent>> {
     let on = ms_to_steps(t0);

@@ -1,4 +1,4 @@
-//! Per-neuron ring buffers (lsm-semantics §1.1): one flat `Vec<f64>`, slot-major (all neurons of
+//! Per-neuron ring buffers (docs/nest-semantics.md §1.1): one flat `Vec<f64>`, slot-major (all neurons of
 //! one slot are contiguous, so the neuron loop of step m reads one contiguous row), with a
 //! power-of-two slot count so the slot index is `step & mask`. An event for slot k is added to
 //! `row(k)[target]`; the row of step m is read and cleared while step m is updated.

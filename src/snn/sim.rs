@@ -1,4 +1,4 @@
-//! The step loop (lsm-semantics §1.11 "Per step m") and the [`Observer`] hook.
+//! The step loop (docs/nest-semantics.md §1.10) and the [`Observer`] hook.
 //!
 //! Per step m:
 //! 1. every step current generator emits amp(m); connection (w, D) adds w·amp(m) into current

@@ -1,4 +1,4 @@
-//! `static_synapse` (lsm-semantics §1.4): delivers w (× multiplicity at the target) after d
+//! `static_synapse` (docs/nest-semantics.md §1.4): delivers w (× multiplicity at the target) after d
 //! steps; no state. NEST defaults: weight 1, delay 1 ms.
 
 /// One static synapse in an outgoing list.

@@ -1,4 +1,4 @@
-//! `step_current_generator` (lsm-semantics §1.3). Amplitude times t_j = s_j·h must be strictly
+//! `step_current_generator` (docs/nest-semantics.md §1.3). Amplitude times t_j = s_j·h must be strictly
 //! positive, strictly increasing and on the grid; the amplitude switches to `values[j]` in
 //! generator step s_j − 1 (the step whose stamp is s_j) and is 0 before the first change. The
 //! generator emits its amplitude every step; through a connection of weight w and delay D,

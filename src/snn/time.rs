@@ -1,4 +1,4 @@
-//! The time grid (lsm-semantics §1.1): 1000 tics per ms, 100 tics per step, so h = 0.1 ms.
+//! The time grid (docs/nest-semantics.md §1.1): 1000 tics per ms, 100 tics per step, so h = 0.1 ms.
 //! Step m advances from m·h to (m+1)·h; whatever is emitted in step m carries the stamp m+1.
 
 /// Tics per step (NEST default).

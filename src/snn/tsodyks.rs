@@ -1,4 +1,4 @@
-//! `tsodyks_synapse` (Tsodyks, Uziel & Markram 2000; 3-state model), lsm-semantics §1.6.
+//! `tsodyks_synapse` (Tsodyks, Uziel & Markram 2000; 3-state model), docs/nest-semantics.md §1.6.
 //!
 //! For each presynaptic spike with stamp time t = `0.001·(100·stamp)` ms:
 //!
@@ -13,7 +13,7 @@
 //! deliver w·Δy;   t_last ← t
 //! ```
 //!
-//! t_last starts at 0 (not −∞), so a depleted initial state (IGITUGraz u0/x0, §1.9) recovers
+//! t_last starts at 0 (not −∞), so a depleted initial state (IGITUGraz u0/x0, docs/models.md §2.4) recovers
 //! from t = 0 on. The state is updated when the presynaptic neuron spikes; NEST runs the same code
 //! at the next slice boundary with the same stamp, so the delivered weights are identical (§1.1).
 

@@ -1,5 +1,5 @@
 //! Fig. 7: one neuron's (a) exponential decay traces exp(−(r − t_s)/τ) of its spikes inside each
-//! readout window and (b) its state, the window sum at each readout (lsm-semantics §1.11), from
+//! readout window and (b) its state, the window sum at each readout (docs/models.md §2.3), from
 //! `traces/spikes.csv`. The neuron shown is the paper's ID 7 if it exists and spikes, else the
 //! most active one.
 

@@ -1,4 +1,4 @@
-//! Building the paper's LSM network (lsm-semantics §1.9, §1.11 "Connections").
+//! Building the paper's LSM network (docs/models.md §2.1).
 //!
 //! Neuron order (the reference's): encoders 0…11, then E 0…n_exc−1, then I 0…n_inh−1; generator
 //! c drives encoder c; external train k is the noise of liquid neuron k.
@@ -38,7 +38,7 @@ pub enum Class {
     Ii,
 }
 
-/// IGITUGraz/LSM class table (§1.9): J (×w_scale 10 already applied), U, τ_rec, τ_fac, τ_psc,
+/// IGITUGraz/LSM class table (docs/models.md §2.4): J (×w_scale 10 already applied), U, τ_rec, τ_fac, τ_psc,
 /// u0, x0 (the steady state "at 10 Hz" with the Hz·ms slip, as NEST's reference run used).
 pub fn class_table(c: Class) -> (f64, TsodyksParams) {
     let (j, big_u, tau_rec, tau_fac, u0, x0) = match c {

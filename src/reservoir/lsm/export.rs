@@ -1,6 +1,6 @@
 //! Export of a built LSM and one run's inputs and noise as a network directory in the format of
 //! `tests/fixtures/nest-replay-n200/` (its README), so that `scripts/peers/nest_lsm.py` can run
-//! the same network in NEST 3.10 and `resbench replay` can compare (lsm-semantics §2.3).
+//! the same network in NEST 3.10 and `resbench replay` can compare (docs/nest-semantics.md §2.3).
 //!
 //! * `connections.csv`: pre, post, synapse_model, weight, delay_ms (steps·h, on the grid), and
 //!   for `tsodyks_synapse` U, u, x, y, tau_psc, tau_fac, tau_rec. Rows: encoder → liquid static

@@ -1,9 +1,9 @@
 //! `lsm`: the paper's Liquid State Machine on the NEST-exact engine [`crate::snn`]
-//! (lsm-semantics §1.9–1.11).
+//! (docs/models.md §2).
 //!
 //! * **Encoding** [`Encoding::CURRENT_PA`]: each torque channel maps to [0, 50] pA with
 //!   0 N·m ↦ 25 pA, so a faulty (zeroed) channel drives its encoder with 25 pA.
-//! * **Protocol** (§1.11): input row k is pattern k. Step current generator c switches to
+//! * **Protocol** (§2.2): input row k is pattern k. Step current generator c switches to
 //!   X[k, c] at o_k = t0 + 60k ms and back to 0 at o_k + 50 (`gap = zero`); it reaches encoder c
 //!   through a static connection of weight 1 and delay 1 ms. The readout of pattern k is at
 //!   r_k = o_k + 50 + 10 ms, i.e. stamp 600(k+1)+1; the run lasts until r_{n−1} rounded up to the

@@ -1,5 +1,5 @@
 //! `LsmParams`: every parameter of the paper's LSM with the reference default
-//! (lsm-semantics §1.9–1.11), every ambiguity of §1.10 as a named option, and the knobs a search
+//! (docs/models.md §2), every ambiguity of §2.5 as a named option, and the knobs a search
 //! tunes. Flat keys, so `--set noise_rate_hz=50` works. Times in ms, rates in Hz, weights in mV
 //! (jumps of V_m), currents in pA.
 
@@ -8,7 +8,7 @@ use crate::reservoir::params::check;
 use crate::snn::draw::Dist;
 use crate::snn::izhikevich::{IzhParams, UInit};
 
-/// §1.10 "input delays ν=10, σ=5": which symbol is the mean.
+/// docs/models.md §2.5 "input delays ν=10, σ=5": which symbol is the mean.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum InputDelayReading {
@@ -19,7 +19,7 @@ pub enum InputDelayReading {
     Mean10Std5,
 }
 
-/// §1.10 "liquid weights Gaussian, ν=50, σ=0.7·|ν|": the mean J of each class.
+/// docs/models.md §2.5 "liquid weights Gaussian, ν=50, σ=0.7·|ν|": the mean J of each class.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LiquidWeights {
@@ -32,7 +32,7 @@ pub enum LiquidWeights {
     AllFifty,
 }
 
-/// §1.10 stimulus: what the generators do in the 10 ms after the 50 ms stimulus.
+/// docs/models.md §2.5 stimulus: what the generators do in the 10 ms after the 50 ms stimulus.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Gap {
@@ -43,7 +43,7 @@ pub enum Gap {
     Hold,
 }
 
-/// §1.10 state: the window sum (IGITUGraz) or the paper's eq. (5) last-spike trace.
+/// docs/models.md §2.5 state: the window sum (IGITUGraz) or the paper's eq. (5) last-spike trace.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StateKind {
@@ -54,7 +54,7 @@ pub enum StateKind {
     LastSpike,
 }
 
-/// §1.10 "fixed out-degree … of the neuron targets": which neurons the encoders reach.
+/// docs/models.md §2.5 "fixed out-degree … of the neuron targets": which neurons the encoders reach.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum InputTargets {
@@ -69,14 +69,14 @@ pub enum InputTargets {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StpInit {
-    /// IGITUGraz u0/x0 (nearly depleted, §1.9 table; reference default).
+    /// IGITUGraz u0/x0 (nearly depleted, §2.4 table; reference default).
     #[default]
     Depleted,
     /// Fresh synapses: u = 0, x = 1.
     Fresh,
 }
 
-/// The paper's LSM. Defaults are the reference's (lsm-semantics §1.10 table).
+/// The paper's LSM. Defaults are the reference's (docs/models.md §2.5 table).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LsmParams {
@@ -118,7 +118,7 @@ pub struct LsmParams {
     pub input_w_low: f64,
     /// Default 375; ≥ input_w_low.
     pub input_w_high: f64,
-    /// §1.10 input delay reading: `mean5_std10` (default) or `mean10_std5`.
+    /// §2.5 input delay reading: `mean5_std10` (default) or `mean10_std5`.
     pub input_delay_reading: InputDelayReading,
     /// Overrides the reading's mean (ms) when ≥ 0. Default −1 (use the reading).
     pub input_delay_mean: f64,
@@ -129,7 +129,7 @@ pub struct LsmParams {
     /// Default 200.
     pub input_delay_high: f64,
 
-    /// §1.10 liquid weight reading: `igitugraz` (default), `signed_fifty`, `all_fifty`.
+    /// §2.5 liquid weight reading: `igitugraz` (default), `signed_fifty`, `all_fifty`.
     pub liquid_weights: LiquidWeights,
     /// Relative std of the liquid weights (σ = rel · |J|). Default 0.7; [0, 10].
     pub w_rel_std: f64,
