@@ -103,14 +103,16 @@ window = { leg = "FR", start = 20, end = 80 }
 "#;
 
 fn main() -> resbench::Result<()> {
-    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).expect("the package directory exists");
+    // Paths from the package directory, so the example runs from any working directory.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let config = CONFIG.replace("path = \"tests/", &format!("path = \"{}/tests/", root.display()));
     let mut kinds = Kinds::registry();
     kinds.add("ema", build)?;
-    let out = Path::new("target/custom_reservoir");
-    let h = Harness::from_text(CONFIG, Path::new("custom_reservoir.toml"), out, kinds)?;
+    let out = root.join("target/custom_reservoir");
+    let h = Harness::from_text(&config, Path::new("custom_reservoir.toml"), &out, kinds)?;
     let s = h.reproduce()?;
     println!("{} test trials run, {} reused", s.final_.ran, s.final_.skipped);
-    let report = resbench::report::write_all(out)?;
+    let report = resbench::report::write_all(&out)?;
     println!("report: {}", report.display());
     Ok(())
 }

@@ -33,7 +33,8 @@ pub fn cpu_seconds() -> f64 {
     START.get_or_init(Instant::now).elapsed().as_secs_f64()
 }
 
-/// CPU seconds `f` takes on this thread, with its result.
+/// CPU seconds the whole process (every thread) uses while `f` runs, with its result: work that
+/// other threads do meanwhile is counted too, so measure with nothing else running.
 pub fn measure<T>(f: impl FnOnce() -> T) -> (T, f64) {
     let t0 = cpu_seconds();
     let out = f();

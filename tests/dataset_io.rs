@@ -3,7 +3,6 @@
 
 use std::path::Path;
 
-use ndarray::s;
 use resbench::data::{csv, synthetic};
 
 fn fixture(p: &str) -> std::path::PathBuf {
@@ -42,6 +41,20 @@ fn committed_fixture_matches_its_generator_command() {
     let fresh = synthetic::synthetic_dataset(600, 1);
     assert_eq!(ds.torques, fresh.torques);
     assert_eq!(ds.grf, fresh.grf);
-    // the GRF map has memory: the target depends on torques two samples back
-    assert!(ds.grf.slice(s![.., 0]).iter().all(|g| *g >= 0.0));
+    // The GRF map has memory, as its documented formula says (data::synthetic):
+    // g_l(t) = 12·softplus(d_l(t) + 0.6·d_l(t − 2) − 0.5), d_l = 0.5·τ_h2 + τ_k of leg l. Inverting
+    // softplus on the file's GRFs recovers the term two samples back, and not one sample back.
+    assert!(ds.grf.iter().all(|g| *g >= 0.0));
+    for leg in 0..4 {
+        let d = |t: usize| 0.5 * ds.torques[[t, 3 * leg + 1]] + ds.torques[[t, 3 * leg + 2]];
+        let (mut worst, mut lag1) = (0.0f64, 0.0f64);
+        for t in 2..ds.len() {
+            let x = (ds.grf[[t, leg]] / 12.0).exp_m1().ln();
+            let memory = x - d(t) + 0.5;
+            worst = worst.max((memory - 0.6 * d(t - 2)).abs());
+            lag1 = lag1.max((memory - 0.6 * d(t - 1)).abs());
+        }
+        assert!(worst < 1e-9, "leg {leg}: the GRF is not 12·softplus(d(t) + 0.6·d(t−2) − 0.5) (off by {worst})");
+        assert!(lag1 > 0.1, "leg {leg}: the memory term is indistinguishable from one sample back ({lag1})");
+    }
 }

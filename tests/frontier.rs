@@ -30,12 +30,12 @@ fn quick(seed: u64) -> String {
     let t = std::fs::read_to_string(root().join("configs/quick.toml")).unwrap();
     let t = t.replace("trials = 6\nrungs = 2\neta = 3\nseed = 1\n", &format!("trials = 6\nrungs = 2\neta = 3\nseed = {seed}\n"));
     assert!(t.contains(&format!("seed = {seed}\ntest_seeds")), "quick.toml's [frontier] layout changed");
-    t + MISSING
+    // dataset paths made absolute, so that nothing depends on the process's working directory
+    (t + MISSING).replace("path = \"tests/", &format!("path = \"{}/tests/", root().display()))
 }
 
 /// The frontier alone (no reproduction) in a pool of `threads`, then the report.
 fn frontier(out: &Path, seed: u64, threads: usize) -> Harness {
-    std::env::set_current_dir(root()).unwrap();
     let h = Harness::from_text(&quick(seed), Path::new("configs/quick.toml"), out, Kinds::registry()).unwrap();
     h.save_config().unwrap();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
@@ -125,7 +125,6 @@ fn same_seed_same_trajectory_report_from_store_and_search_beats_paper_lsm() {
 fn frontier_config_errors_name_the_key() {
     let base = quick(1);
     let err = |t: &str| Harness::from_text(t, Path::new("q.toml"), &fresh("cfg"), Kinds::registry()).err().expect("must fail").to_string();
-    std::env::set_current_dir(root()).unwrap();
     let e = err(&base.replace("test_seeds = 2", "test_seeds = 2\nbudgest = [3]"));
     assert!(e.contains("budgest"), "{e}");
     let e = err(&base.replace("models = [\"lsm_small\", \"esn\"]", "models = [\"lsm_small\", \"tdl\"]"));

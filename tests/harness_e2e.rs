@@ -21,9 +21,15 @@ fn fresh(name: &str) -> PathBuf {
     d
 }
 
+/// configs/quick.toml with its dataset paths made absolute, so that nothing depends on the
+/// process's working directory.
+fn quick_text() -> String {
+    let text = std::fs::read_to_string(root().join("configs/quick.toml")).unwrap();
+    text.replace("path = \"tests/", &format!("path = \"{}/tests/", root().display()))
+}
+
 fn harness(out: &Path) -> Harness {
-    std::env::set_current_dir(root()).unwrap();
-    Harness::new(&root().join("configs/quick.toml"), out, kinds()).unwrap().with_spike_hook(lsm_spike_hook())
+    Harness::from_text(&quick_text(), &root().join("configs/quick.toml"), out, kinds()).unwrap().with_spike_hook(lsm_spike_hook())
 }
 
 fn reproduce(out: &Path, threads: usize) -> resbench::experiment::Summary {
@@ -92,7 +98,22 @@ fn quick_reproduction_end_to_end() {
     for f in &FILES[4..11] {
         assert!(md.contains(&format!("]({f})")), "REPORT.md links {f}");
     }
-    assert!(md.contains("0.015") && md.contains("6.81"), "paper values beside ours");
+    // Table I of REPORT.md: the paper's flat row, then each selected model's row with our
+    // four-leg mean test MSE from table1.csv
+    let (h, rows) = csv(&a.join("table1.csv"));
+    let lines: Vec<&str> = md.lines().collect();
+    let paper = lines.iter().position(|l| l.starts_with("| flat | **paper** | 0.008 | 0.008 | 6.81 | 6.75 |")).expect("the paper's flat row");
+    let mse = col(&h, &rows, "mse_mean");
+    for model in ["lsm_small", "esn", "identity", "tdl"] {
+        let cell = |c: &str| h.iter().position(|x| x == c).unwrap();
+        let i = rows
+            .iter()
+            .position(|r| r[cell("model")] == model && r[cell("terrain")] == "flat" && r[cell("part")] == "test" && r[cell("leg")] == "mean")
+            .unwrap_or_else(|| panic!("table1.csv has no flat test mean of {model}"));
+        let ours = lines[paper + 1..].iter().take(4).find(|l| l.starts_with(&format!("| flat | {model} |"))).unwrap_or_else(|| panic!("no {model} row beside the paper's"));
+        let test_mse: f64 = ours.split('|').nth(4).and_then(|c| c.split('±').next()).and_then(|v| v.trim().parse().ok()).unwrap();
+        assert!((test_mse - mse[i]).abs() <= 0.5e-4 + 1e-12, "{model}: REPORT.md {test_mse}, table1.csv {}", mse[i]);
+    }
     // trace of the window figure marks exactly the configured test samples 20..80 faulty
     let tr = report::traces::Trace::read(&a.join("traces/lsm_small_flat_window_FR_20_80.csv")).unwrap();
     let test = tr.indices("test");
@@ -155,8 +176,7 @@ fn quick_reproduction_end_to_end() {
 }
 
 fn config_error(edit: impl Fn(String) -> String) -> String {
-    std::env::set_current_dir(root()).unwrap();
-    let text = edit(std::fs::read_to_string(root().join("configs/quick.toml")).unwrap());
+    let text = edit(quick_text());
     match Harness::from_text(&text, Path::new("configs/quick.toml"), &fresh("cfg"), kinds()) {
         Ok(_) => panic!("accepted"),
         Err(e) => e.to_string(),

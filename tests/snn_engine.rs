@@ -63,10 +63,12 @@ fn steady_release(p: &TsodyksParams, period: f64) -> f64 {
 #[test]
 fn tsodyks_matches_closed_form_response() {
     let w = 7.0;
-    for (p, period) in [
-        (TsodyksParams { big_u: 0.5, tau_psc: 3.0, tau_fac: 0.0, tau_rec: 800.0, u0: 0.0, x0: 1.0 }, 10.0),
-        (TsodyksParams { big_u: 0.59, tau_psc: 2.0, tau_fac: 1.0, tau_rec: 813.0, u0: 0.0, x0: 1.0 }, 25.0),
-        (TsodyksParams { big_u: 0.049, tau_psc: 2.0, tau_fac: 1790.0, tau_rec: 399.0, u0: 0.0, x0: 1.0 }, 50.0),
+    // NEST's defaults and the EE class depress (large U, no or 1 ms facilitation); the EI class
+    // (U = 0.049, τ_fac = 1790 ms) facilitates: its steady release exceeds the first.
+    for (p, period, depresses) in [
+        (TsodyksParams { big_u: 0.5, tau_psc: 3.0, tau_fac: 0.0, tau_rec: 800.0, u0: 0.0, x0: 1.0 }, 10.0, true),
+        (TsodyksParams { big_u: 0.59, tau_psc: 2.0, tau_fac: 1.0, tau_rec: 813.0, u0: 0.0, x0: 1.0 }, 25.0, true),
+        (TsodyksParams { big_u: 0.049, tau_psc: 2.0, tau_fac: 1790.0, tau_rec: 399.0, u0: 0.0, x0: 1.0 }, 50.0, false),
     ] {
         let mut s = p.synapse(0, 10, w);
         let first = s.on_spike(period);
@@ -77,7 +79,11 @@ fn tsodyks_matches_closed_form_response() {
         }
         let expect = w * steady_release(&p, period);
         assert!((last - expect).abs() < 1e-9 * w, "steady state {last} vs analytic {expect} ({p:?})");
-        assert!(last < first || p.tau_fac > 100.0, "depression");
+        if depresses {
+            assert!(last < 0.5 * first, "depression: steady {last} vs first {first} ({p:?})");
+        } else {
+            assert!(last > 1.5 * first, "facilitation: steady {last} vs first {first} ({p:?})");
+        }
     }
 }
 

@@ -44,11 +44,6 @@ impl Split {
         }
         Ok(Split { train: 0..n_train, val: n_train..n_fit, test: n_fit..n })
     }
-
-    /// The training part including the validation tail (what the final readout is fitted on).
-    pub fn fit(&self) -> Range<usize> {
-        self.train.start..self.val.end
-    }
 }
 
 #[cfg(test)]
@@ -61,7 +56,6 @@ mod tests {
         assert_eq!((s.train, s.val.len(), s.test), (0..4000, 0, 4000..5000));
         let v = Split::chronological(5000, 0.8, 0.25, 10).unwrap();
         assert_eq!((v.train.clone(), v.val.clone(), v.test.clone()), (0..3000, 3000..4000, 4000..5000));
-        assert_eq!(v.fit(), 0..4000);
     }
 
     #[test]

@@ -33,7 +33,7 @@ pub fn draw(trace: Option<&SpikeTrace>, path: &Path) -> Result<()> {
         return placeholder(
             path,
             "Fig. 6: E-neuron rate map",
-            "no spike trace (traces/spikes.csv): the LSM's recorded run is not connected\nto the harness yet (Harness::with_spike_hook).",
+            "no spike trace (traces/spikes.csv): the figure model does not spike, or the harness\nhas no spike hook (Harness::with_spike_hook).",
         );
     };
     let r = rates(tr);
@@ -47,7 +47,7 @@ pub fn draw(trace: Option<&SpikeTrace>, path: &Path) -> Result<()> {
             .x_label_area_size(40)
             .y_label_area_size(55)
             .build_cartesian_2d(0.0..n_w as f64, 0.0..tr.n_exc as f64)?;
-        chart.configure_mesh().disable_mesh().x_desc("readout window (60 ms each)").y_desc("E neuron index").draw()?;
+        chart.configure_mesh().disable_mesh().x_desc(format!("readout window ({w} ms each)", w = tr.window_ms)).y_desc("E neuron index").draw()?;
         chart.draw_series(r.iter().enumerate().flat_map(|(i, row)| {
             row.iter().enumerate().map(move |(k, &v)| {
                 Rectangle::new([(k as f64, i as f64), (k as f64 + 1.0, i as f64 + 1.0)], ViridisRGB.get_color_normalized(v, 0.0, hi).filled())

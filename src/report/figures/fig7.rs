@@ -28,7 +28,7 @@ pub fn draw(trace: Option<&SpikeTrace>, path: &Path) -> Result<()> {
         return placeholder(
             path,
             "Fig. 7: decay traces and state of one neuron",
-            "no spike trace (traces/spikes.csv): the LSM's recorded run is not connected\nto the harness yet (Harness::with_spike_hook).",
+            "no spike trace (traces/spikes.csv): the figure model does not spike, or the harness\nhas no spike hook (Harness::with_spike_hook).",
         );
     };
     let reads: Vec<f64> = tr.readout_ms.iter().copied().take(WINDOWS).collect();

@@ -132,8 +132,11 @@ mod tests {
         let b = win.column(0);
         assert_eq!(b.iter().filter(|v| **v != 0.0).count(), 40);
         assert!(b.iter().all(|v| *v == 0.0 || v.abs() == 0.7));
-        // Changing the number of inputs leaves W alone.
-        assert_eq!(recurrent(&p, 3).unwrap(), w);
+        // Changing the number of inputs leaves W and the bias column alone (each has its own
+        // sub-stream): an ESN with 5 inputs has the 12-input ESN's W and bias weights.
+        assert_eq!(input(&p, 5, 3).column(0), b);
+        let esn = |inputs: usize| super::super::Esn::new(&p, inputs, 3).unwrap();
+        assert_eq!(esn(5).recurrent(), esn(12).recurrent());
     }
 
     #[test]
