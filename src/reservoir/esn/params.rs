@@ -14,7 +14,7 @@
 //! | `include_input` | false | `input_to_readout` of `ESN` (False) | |
 //! | `storage` | `"auto"` | — | `"auto"`, `"dense"`, `"sparse"` |
 //!
-//! `sr` = 0.9 is the choice (the ESN literature's usual "just below 1"); ReservoirPy
+//! `sr` = 0.9 is this project's choice (the ESN literature's usual "just below 1"); ReservoirPy
 //! 0.4 defaults to 1.0 and 0.3 to no rescaling. `bias` follows ReservoirPy 0.3 (a bias column
 //! drawn like an input column, scaled by `bias_scaling`); 0.4 replaced it by a constant that
 //! defaults to 0.
