@@ -22,6 +22,7 @@
 pub mod atomic_file;
 pub mod cpu_time;
 pub mod data;
+pub mod diagnostics;
 pub mod error;
 pub mod experiment;
 pub mod metrics;

@@ -17,6 +17,8 @@ pub enum Purpose {
     Fault,
     /// Hyperparameter search trajectories.
     Search,
+    /// Probe inputs of the reservoir diagnostics.
+    Diagnostics,
 }
 
 impl Purpose {
@@ -27,6 +29,7 @@ impl Purpose {
             Purpose::Sim => 0x53_49_4d,
             Purpose::Fault => 0x46_41_55_4c_54,
             Purpose::Search => 0x53_45_41_52_43_48,
+            Purpose::Diagnostics => 0x44_49_41_47_4e_4f_53_45,
         }
     }
 }

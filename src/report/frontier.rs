@@ -36,6 +36,8 @@ pub struct Point {
     /// Config model name (search) or reference name.
     pub model: String,
     pub kind: String,
+    /// A spiking model (its runs update neuron states: `Ops::neuron_updates` > 0), for the legend.
+    pub spiking: bool,
     /// Neuron budget (search), the model's neurons (references).
     pub budget: usize,
     pub run: ModelRun,
@@ -70,6 +72,7 @@ fn point(idx: &RowIndex, m: &ModelRun, dataset: &str, role: &str, model: &str, b
         role: role.into(),
         model: model.into(),
         kind: m.kind.clone(),
+        spiking: r0.neuron_updates > 0,
         budget: budget.unwrap_or_else(|| liquid(m).unwrap_or(r0.neurons)),
         run: m.clone(),
         neurons: r0.neurons as u64,

@@ -4,6 +4,7 @@
 pub mod console;
 pub mod context;
 pub mod csv_table;
+pub mod diagnostics;
 pub mod efficiency;
 pub mod figures;
 pub mod frontier;
@@ -38,6 +39,7 @@ pub fn write_all(out: &Path) -> Result<PathBuf> {
     let fr = frontier::write(&ctx, out)?;
     let mut md = report_md::render(&ctx, &t1, &t2, &g, &eff);
     md.push_str(&frontier::markdown(&ctx, &fr));
+    md.push_str(&diagnostics::markdown(out, &ctx.config)?);
     let path = out.join("REPORT.md");
     crate::atomic_file::write(&path, md.as_bytes())?;
     Ok(path)

@@ -19,6 +19,63 @@ pub const LEG_COLOURS: [RGBColor; 4] = [RGBColor(214, 39, 40), RGBColor(31, 119,
 pub const TARGET: RGBColor = RGBColor(20, 20, 20);
 /// Caption and label font.
 pub const FONT: &str = "sans-serif";
+/// Size of tick labels (every axis, colour bars included).
+pub const LABEL_SIZE: u32 = 14;
+/// Size of axis descriptions.
+pub const DESC_SIZE: u32 = 15;
+
+/// Ticks of a log axis over [lo, hi] (lo > 0): the `marks` first (e.g. the budgets), then the
+/// decades 10^k, then 2·10^k and 5·10^k while fewer than three ticks are in range; a tick closer
+/// than 1/9 of the axis (in log10) to one already kept is dropped, so labels never run together.
+pub fn log_ticks(lo: f64, hi: f64, marks: &[f64]) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo && lo.is_finite() && hi.is_finite()) {
+        return vec![];
+    }
+    let (a, b) = (lo.log10(), hi.log10());
+    let gap = (b - a) / 9.0;
+    let decades: Vec<f64> = (a.floor() as i32..=b.ceil() as i32).map(|k| 10f64.powi(k)).collect();
+    let inside = |v: f64| v >= lo && v <= hi;
+    let mut cands: Vec<f64> = marks.iter().copied().filter(|&v| inside(v)).collect();
+    cands.extend(decades.iter().copied().filter(|&v| inside(v)));
+    if cands.len() < 3 {
+        for m in [2.0, 5.0, 3.0] {
+            cands.extend(decades.iter().map(|d| m * d / 10.0).chain(decades.iter().map(|d| m * d)).filter(|&v| inside(v)));
+        }
+    }
+    let mut kept: Vec<f64> = vec![];
+    for v in cands {
+        if kept.iter().all(|k| (k.log10() - v.log10()).abs() >= gap) {
+            kept.push(v);
+        }
+    }
+    kept.sort_by(f64::total_cmp);
+    kept
+}
+
+/// A tick label: integers as integers below 10⁵ ("18", "1000"), everything else in short
+/// scientific notation ("2e-3", "1.5e5").
+pub fn tick_label(v: &f64) -> String {
+    let v = *v;
+    if v >= 1.0 && v < 1e5 && (v - v.round()).abs() < 1e-9 * v.max(1.0) {
+        format!("{:.0}", v)
+    } else {
+        let s = format!("{:.1e}", v);
+        s.replace(".0e", "e")
+    }
+}
+
+/// `n` evenly spread integers from `lo` to `hi` (both included when they fit): ticks of an
+/// integer axis.
+pub fn integer_ticks(lo: i64, hi: i64, n: usize) -> Vec<i64> {
+    if hi < lo {
+        return vec![];
+    }
+    let span = (hi - lo) as f64;
+    let raw = span / n.max(1) as f64;
+    let step = [1i64, 2, 5, 10, 20, 25, 50, 100, 200, 250, 500, 1000].into_iter().find(|&s| s as f64 >= raw).unwrap_or(raw.ceil() as i64).max(1);
+    let first = lo.div_euclid(step) * step;
+    (0..).map(|k| first + k * step).take_while(|&v| v <= hi).filter(|&v| v >= lo).collect()
+}
 
 /// Draw an SVG of `size` pixels into `path` (atomically).
 pub fn svg(path: &Path, size: (u32, u32), draw: impl FnOnce(&Area) -> Draw) -> Result<()> {
@@ -58,7 +115,14 @@ pub fn line_panel(area: &Area, caption: &str, x_desc: &str, y_desc: &str, series
         .x_label_area_size(40)
         .y_label_area_size(55)
         .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).light_line_style(WHITE.mix(0.0)).draw()?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style((FONT, LABEL_SIZE))
+        .axis_desc_style((FONT, DESC_SIZE))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
     if let Some((a, b)) = shade {
         chart
             .draw_series(std::iter::once(Rectangle::new([(a, y0), (b, y1)], RGBColor(120, 200, 120).mix(0.25).filled())))?

@@ -11,6 +11,7 @@
 
 pub mod esn;
 pub mod identity;
+pub mod input_shares;
 pub mod lsm;
 pub mod params;
 pub mod registry;
@@ -21,6 +22,7 @@ use ndarray::{Array2, ArrayView2};
 use crate::data::encoding::Encoding;
 use crate::error::Result;
 
+pub use input_shares::InputShares;
 pub use params::ParamMap;
 pub use registry::{build, find, ModelSpec, REGISTRY};
 
@@ -73,6 +75,11 @@ pub trait Reservoir: Send + Sync {
     /// Map an encoded input sequence (n × input_dim) to states (n × state_dim), starting from a
     /// fresh internal state: same inputs and seed → same states, bit for bit.
     fn run(&self, inputs: ArrayView2<f64>) -> Result<Run>;
+    /// For spiking models: where each neuron's synaptic input came from during a run on
+    /// `inputs` (see [`input_shares`]). `None` (the default) for models without synapses.
+    fn input_shares(&self, _inputs: ArrayView2<f64>) -> Result<Option<InputShares>> {
+        Ok(None)
+    }
 }
 
 /// Check an input matrix against a reservoir's input dimension.

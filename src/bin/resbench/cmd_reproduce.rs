@@ -28,6 +28,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
     for (stage, r) in [("selection (structure)", s.structure), ("selection (ridge)", s.ridge), ("test", s.final_), ("frontier (search)", s.frontier.search), ("frontier (test)", s.frontier.test)] {
         println!("{stage:<22} {} trials: {} run, {} already in results.csv", r.planned, r.ran, r.skipped);
     }
+    resbench::diagnostics::suite::write(&h.config, h.kinds(), &s.selected, &a.out)?;
     let report = resbench::report::write_all(&a.out)?;
     println!("report: {} ({:.1} s)", report.display(), start.elapsed().as_secs_f64());
     Ok(())

@@ -1,5 +1,6 @@
 //! `resbench`: the command-line front end. Each command is a few lines calling the library.
 
+mod cmd_diagnose;
 mod cmd_export_lsm;
 mod cmd_grid;
 mod cmd_list;
@@ -46,6 +47,8 @@ enum Command {
     ExportLsm(cmd_export_lsm::Args),
     /// Time one model's state computation (best-of-R CPU seconds).
     Time(cmd_time::Args),
+    /// Reservoir diagnostics: memory capacity, kernel quality, generalisation rank, input shares.
+    Diagnose(cmd_diagnose::Args),
 }
 
 fn main() {
@@ -62,6 +65,7 @@ fn main() {
         Command::Search(a) => cmd_search::main(a),
         Command::ExportLsm(a) => cmd_export_lsm::main(a),
         Command::Time(a) => cmd_time::main(a),
+        Command::Diagnose(a) => cmd_diagnose::main(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

@@ -1,5 +1,7 @@
 //! Fig. 6: spike-rate map of the excitatory neurons: rate (Hz) of each E neuron in each readout
 //! window over the first seconds of the run, from `traces/spikes.csv` (the LSM's spike hook).
+//! Neuron indices and window numbers are integers: neuron i's row spans [i, i + 1] and its tick
+//! sits in the middle of the row.
 
 use std::path::Path;
 
@@ -7,7 +9,7 @@ use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
 use crate::error::Result;
-use crate::report::plot::{placeholder, svg, FONT};
+use crate::report::plot::{integer_ticks, placeholder, svg, DESC_SIZE, FONT, LABEL_SIZE};
 use crate::report::spikes::SpikeTrace;
 
 /// Readout windows shown.
@@ -41,20 +43,44 @@ pub fn draw(trace: Option<&SpikeTrace>, path: &Path) -> Result<()> {
     let n_w = r[0].len();
     svg(path, (1100, 520), |root| {
         let (main, bar) = root.split_horizontally(960);
+        let yt: Vec<f64> = integer_ticks(0, tr.n_exc as i64 - 1, 15).into_iter().map(|i| i as f64 + 0.5).collect();
+        let xt: Vec<f64> = integer_ticks(0, n_w as i64, 10).into_iter().map(|i| i as f64).collect();
         let mut chart = ChartBuilder::on(&main)
             .caption("Fig. 6: spike rate of the excitatory neurons per readout window", (FONT, 18))
             .margin(10)
-            .x_label_area_size(40)
+            .x_label_area_size(45)
             .y_label_area_size(55)
-            .build_cartesian_2d(0.0..n_w as f64, 0.0..tr.n_exc as f64)?;
-        chart.configure_mesh().disable_mesh().x_desc("readout window (60 ms each)").y_desc("E neuron index").draw()?;
+            .build_cartesian_2d((0.0..n_w as f64).with_key_points(xt), (0.0..tr.n_exc as f64).with_key_points(yt))?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_label_formatter(&|v| format!("{:.0}", v))
+            .y_label_formatter(&|v| format!("{:.0}", v - 0.5))
+            .label_style((FONT, LABEL_SIZE))
+            .axis_desc_style((FONT, DESC_SIZE))
+            .x_desc(format!("readout window ({} ms each)", tr.window_ms))
+            .y_desc("E neuron index")
+            .draw()?;
         chart.draw_series(r.iter().enumerate().flat_map(|(i, row)| {
             row.iter().enumerate().map(move |(k, &v)| {
                 Rectangle::new([(k as f64, i as f64), (k as f64 + 1.0, i as f64 + 1.0)], ViridisRGB.get_color_normalized(v, 0.0, hi).filled())
             })
         }))?;
-        let mut cb = ChartBuilder::on(&bar).caption("rate", (FONT, 14)).margin(10).margin_top(40).y_label_area_size(55).build_cartesian_2d(0.0..1.0, 0.0..hi)?;
-        cb.configure_mesh().disable_mesh().disable_x_axis().y_desc("rate (Hz)").draw()?;
+        let mut cb = ChartBuilder::on(&bar)
+            .caption("rate", (FONT, DESC_SIZE))
+            .margin(10)
+            .margin_top(40)
+            .margin_bottom(55)
+            .y_label_area_size(65)
+            .build_cartesian_2d(0.0..1.0, 0.0..hi)?;
+        cb.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .label_style((FONT, LABEL_SIZE))
+            .axis_desc_style((FONT, DESC_SIZE))
+            .y_label_formatter(&|v| if hi >= 10.0 { format!("{v:.0}") } else { format!("{v:.1}") })
+            .y_desc("rate (Hz)")
+            .draw()?;
         cb.draw_series((0..64).map(|i| {
             let (a, b) = (hi * i as f64 / 64.0, hi * (i + 1) as f64 / 64.0);
             Rectangle::new([(0.0, a), (1.0, b)], ViridisRGB.get_color_normalized(a, 0.0, hi).filled())

@@ -2,6 +2,10 @@
 //! trainable parameters and operations per sample (log axes), one row of panels per dataset,
 //! (neurons = the budget: the LSM's liquid n_exc + n_inh, the ESN's units; the LSM's 12 encoder
 //! neurons are in `frontier.csv`'s `neurons` column), with the paper's LSM (triangle) and the baseline (dashed line: it has no neurons) marked.
+//!
+//! Log axes carry ticks at the decades and, on the neuron axis, at the budgets
+//! ([`crate::report::plot::log_ticks`]); integers print as integers. Legend entries say what a
+//! line is (the best spiking or rate reservoir found per budget), with the config name after it.
 
 use std::path::Path;
 
@@ -9,7 +13,7 @@ use plotters::prelude::*;
 
 use crate::error::Result;
 use crate::report::frontier::{Frontier, Point};
-use crate::report::plot::{placeholder, svg, FONT};
+use crate::report::plot::{log_ticks, placeholder, svg, tick_label, DESC_SIZE, FONT, LABEL_SIZE};
 
 const COLOURS: [RGBColor; 4] = [RGBColor(214, 39, 40), RGBColor(31, 119, 180), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
 const PAPER: RGBColor = RGBColor(255, 127, 14);
@@ -37,9 +41,15 @@ pub fn draw(f: &Frontier, path: &Path) -> Result<()> {
     if datasets.is_empty() {
         return placeholder(path, "Accuracy–efficiency frontier", "no frontier results: configure [frontier] and run `resbench reproduce` or `resbench search`");
     }
-    let mut models: Vec<&str> = f.points.iter().filter(|p| p.role == "search").map(|p| p.model.as_str()).collect();
+    let mut models: Vec<(&str, bool)> = f.points.iter().filter(|p| p.role == "search").map(|p| (p.model.as_str(), p.spiking)).collect();
     models.sort();
     models.dedup();
+    let budgets: Vec<f64> = {
+        let mut b: Vec<f64> = f.points.iter().filter(|p| p.role == "search").map(|p| p.budget as f64).collect();
+        b.sort_by(f64::total_cmp);
+        b.dedup();
+        b
+    };
     svg(path, (1500, 420 * datasets.len() as u32), |root| {
         let rows = root.split_evenly((datasets.len(), 3));
         for (di, d) in datasets.iter().enumerate() {
@@ -47,35 +57,45 @@ pub fn draw(f: &Frontier, path: &Path) -> Result<()> {
             let (y0, y1) = span(pts.iter().map(|p| p.test_mse.0));
             for (ai, (desc, x)) in AXES.iter().enumerate() {
                 let (x0, x1) = span(pts.iter().map(|p| x(p)));
+                let xt = log_ticks(x0, x1, if ai == 0 { &budgets[..] } else { &[] });
+                let yt = log_ticks(y0, y1, &[]);
                 let mut chart = ChartBuilder::on(&rows[di * 3 + ai])
                     .caption(format!("{d}: test MSE vs {desc}"), (FONT, 16))
                     .margin(10)
                     .x_label_area_size(40)
                     .y_label_area_size(65)
-                    .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?;
-                chart.configure_mesh().x_desc(*desc).y_desc("test MSE (normalised units²)").y_label_formatter(&|v| format!("{v:.0e}")).draw()?;
-                for (mi, m) in models.iter().enumerate() {
+                    .build_cartesian_2d((x0..x1).log_scale().with_key_points(xt), (y0..y1).log_scale().with_key_points(yt))?;
+                chart
+                    .configure_mesh()
+                    .x_desc(*desc)
+                    .y_desc("test MSE (normalised units²)")
+                    .x_label_formatter(&tick_label)
+                    .y_label_formatter(&tick_label)
+                    .label_style((FONT, LABEL_SIZE))
+                    .axis_desc_style((FONT, DESC_SIZE))
+                    .draw()?;
+                for (mi, (m, spiking)) in models.iter().enumerate() {
                     let c = COLOURS[mi % COLOURS.len()];
                     let mut line: Vec<(f64, f64)> =
                         pts.iter().filter(|p| p.role == "search" && p.model == *m).map(|p| (x(p), p.test_mse.0)).filter(|p| p.0 > 0.0).collect();
                     line.sort_by(|a, b| a.0.total_cmp(&b.0));
                     chart
                         .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))?
-                        .label(format!("{m} (best per budget)"))
+                        .label(format!("best {} reservoir per budget (`{m}` search)", if *spiking { "spiking" } else { "rate" }))
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
                     chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
                 }
                 for p in pts.iter().filter(|p| p.role == "paper" && x(p) > 0.0) {
                     chart
                         .draw_series(std::iter::once(TriangleMarker::new((x(p), p.test_mse.0), 9, PAPER.filled())))?
-                        .label(format!("paper: {}", p.model))
+                        .label(format!("the paper's network (`{}`)", p.model))
                         .legend(|(x, y)| TriangleMarker::new((x + 9, y), 6, PAPER.filled()));
                 }
                 for p in pts.iter().filter(|p| p.role == "baseline") {
                     let y = p.test_mse.0;
                     chart
                         .draw_series(DashedLineSeries::new(vec![(x0, y), (x1, y)], 8, 5, BASE.stroke_width(2)))?
-                        .label(format!("baseline: {}", p.model))
+                        .label(format!("baseline without neurons (`{}`)", p.model))
                         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BASE.stroke_width(2)));
                     if x(p) > 0.0 {
                         chart.draw_series(std::iter::once(Cross::new((x(p), y), 6, BASE.stroke_width(2))))?;

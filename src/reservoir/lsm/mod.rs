@@ -32,13 +32,14 @@
 pub mod build;
 pub mod export;
 pub mod params;
+pub mod shares;
 
 use ndarray::{Array2, ArrayView2};
 
 pub use params::LsmParams;
 use params::{Gap, StateKind};
 
-use super::{check_inputs, params as pmap, ModelSpec, Ops, ParamMap, Reservoir, Run};
+use super::{check_inputs, params as pmap, InputShares, ModelSpec, Ops, ParamMap, Reservoir, Run};
 use crate::data::channels::N_TORQUES;
 use crate::data::encoding::Encoding;
 use crate::error::{Error, Result};
@@ -222,5 +223,8 @@ impl Reservoir for Lsm {
             states,
             ops: Ops { synaptic_events: st.spike_events, neuron_updates: st.neuron_updates, multiply_adds: 0 },
         })
+    }
+    fn input_shares(&self, inputs: ArrayView2<f64>) -> Result<Option<InputShares>> {
+        self.input_shares_with_count(inputs).map(|r| Some(r.0))
     }
 }

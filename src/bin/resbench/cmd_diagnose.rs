@@ -1,0 +1,53 @@
+use resbench::diagnostics::{self, Options};
+use resbench::reservoir::{self, params};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Registered model name (see `resbench list`).
+    #[arg(long)]
+    model: String,
+    /// Model hyperparameter, repeatable: --set n_exc=14 --set n_inh=4.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Seed of the model and of the probe inputs.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Samples after the washout for the memory capacity.
+    #[arg(long, default_value_t = Options::default().samples)]
+    samples: usize,
+    /// Largest lag k of the memory capacity.
+    #[arg(long, default_value_t = Options::default().max_lag)]
+    max_lag: usize,
+    /// Print the input shares of every neuron (models with synapses).
+    #[arg(long)]
+    per_neuron: bool,
+}
+
+pub fn main(a: Args) -> resbench::Result<()> {
+    let model = reservoir::build(&a.model, &params::parse_sets(&a.sets)?, a.seed)?;
+    let opts = Options { samples: a.samples, max_lag: a.max_lag, ..Options::default() };
+    let d = diagnostics::diagnose(model.as_ref(), &opts, a.seed)?;
+    let m = &d.memory;
+    println!("model {} (seed {}): {} state features, numerical rank {}, {} samples", model.name(), a.seed, model.state_dim(), m.rank, m.samples);
+    println!("memory capacity MC = {:.3} (k = 0…{}; adjusted R², Jaeger 2001)", m.total, a.max_lag);
+    let show: Vec<String> = m.per_lag.iter().take(11).enumerate().map(|(k, v)| format!("{k}:{v:.3}")).collect();
+    println!("  MC_k, k ≤ 10: {}", show.join(" "));
+    let r = &d.ranks;
+    println!(
+        "kernel quality KQ = {}, generalisation rank GR = {} ({} streams of {} samples, noise ±{})",
+        r.kernel_quality, r.generalisation_rank, r.streams, r.stream_len, opts.gr_noise
+    );
+    if let Some(sh) = &d.shares {
+        let pooled: Vec<String> = sh.sources.iter().zip(sh.pooled()).map(|(s, v)| format!("{s} {:.1} %", 100.0 * v)).collect();
+        println!("input shares of the liquid (pooled |delivered jump|): {}", pooled.join(", "));
+        if a.per_neuron {
+            println!("{:<8} {}", "neuron", sh.sources.iter().map(|s| format!("{s:>10}")).collect::<String>());
+            for (n, row) in sh.neurons.iter().zip(sh.shares()) {
+                println!("{n:<8} {}", row.iter().map(|v| format!("{:>9.1}%", 100.0 * v)).collect::<String>());
+            }
+        }
+    } else {
+        println!("input shares: not applicable (the model has no synapses)");
+    }
+    Ok(())
+}
