@@ -45,12 +45,16 @@ pub fn draw(cells: &[GridCell], model: &str, x_param: &str, y_param: &str, path:
             .margin(10)
             .x_label_area_size(45)
             .y_label_area_size(55)
-            .build_cartesian_2d(((x0 - dx / 2.0)..(x1 + dx / 2.0)).with_key_points(xt), ((y0 - dy / 2.0)..(y1 + dy / 2.0)).with_key_points(yt))?;
+            .build_cartesian_2d((x0 - dx / 2.0)..(x1 + dx / 2.0), (y0 - dy / 2.0)..(y1 + dy / 2.0))?;
+        // Candidate ticks every grid step; only the grid values in `xt` / `yt` are labelled.
+        let pick = |t: &[f64], v: f64| if t.iter().any(|g| (g - v).abs() < 1e-6) { format!("{v:.0}") } else { String::new() };
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_label_formatter(&|v| format!("{:.0}", v))
-            .y_label_formatter(&|v| format!("{:.0}", v))
+            .x_labels(((x1 - x0) / dx) as usize + 2)
+            .y_labels(((y1 - y0) / dy) as usize + 2)
+            .x_label_formatter(&|v| pick(&xt, *v))
+            .y_label_formatter(&|v| pick(&yt, *v))
             .label_style((FONT, LABEL_SIZE))
             .axis_desc_style((FONT, DESC_SIZE))
             .x_desc(format!("{x_param} (excitatory neurons)"))

@@ -43,19 +43,26 @@ pub fn draw(trace: Option<&SpikeTrace>, path: &Path) -> Result<()> {
     let n_w = r[0].len();
     svg(path, (1100, 520), |root| {
         let (main, bar) = root.split_horizontally(960);
-        let yt: Vec<f64> = integer_ticks(0, tr.n_exc as i64 - 1, 15).into_iter().map(|i| i as f64 + 0.5).collect();
-        let xt: Vec<f64> = integer_ticks(0, n_w as i64, 10).into_iter().map(|i| i as f64).collect();
+        // Candidate ticks every half row; the row middles i + 0.5 of the neurons in `yt` are
+        // labelled i.
+        let yt: Vec<i64> = integer_ticks(0, tr.n_exc as i64 - 1, 15);
+        let label_y = |v: f64| {
+            let i = (v - 0.5).round();
+            if (v - 0.5 - i).abs() < 1e-6 && yt.contains(&(i as i64)) { format!("{i:.0}") } else { String::new() }
+        };
         let mut chart = ChartBuilder::on(&main)
             .caption("Fig. 6: spike rate of the excitatory neurons per readout window", (FONT, 18))
             .margin(10)
             .x_label_area_size(45)
             .y_label_area_size(55)
-            .build_cartesian_2d((0.0..n_w as f64).with_key_points(xt), (0.0..tr.n_exc as f64).with_key_points(yt))?;
+            .build_cartesian_2d(0.0..n_w as f64, 0.0..tr.n_exc as f64)?;
         chart
             .configure_mesh()
             .disable_mesh()
+            .x_labels(11)
+            .y_labels(2 * tr.n_exc + 1)
             .x_label_formatter(&|v| format!("{:.0}", v))
-            .y_label_formatter(&|v| format!("{:.0}", v - 0.5))
+            .y_label_formatter(&|v| label_y(*v))
             .label_style((FONT, LABEL_SIZE))
             .axis_desc_style((FONT, DESC_SIZE))
             .x_desc(format!("readout window ({} ms each)", tr.window_ms))
