@@ -24,6 +24,19 @@ fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
+/// Renderer options with the system fonts; the figures ask for the generic `sans-serif`, which
+/// fontdb maps to Arial by default: map it to an installed family (DejaVu Sans if present).
+fn options() -> usvg::Options<'static> {
+    let mut opt = usvg::Options::default();
+    let db = opt.fontdb_mut();
+    db.load_system_fonts();
+    let families: Vec<String> = db.faces().flat_map(|f| f.families.iter().map(|(n, _)| n.clone())).collect();
+    if let Some(f) = families.iter().find(|f| f.as_str() == "DejaVu Sans").or(families.first()) {
+        db.set_sans_serif_family(f.clone());
+    }
+    opt
+}
+
 /// Rendered pixmap of an SVG file, and the share of its pixels that are not white.
 fn render(path: &Path, opt: &usvg::Options) -> (tiny_skia::Pixmap, f64) {
     let data = std::fs::read(path).unwrap();
@@ -44,8 +57,7 @@ fn every_report_svg_renders_with_content() {
     let _ = std::fs::remove_dir_all(&out);
     copy_dir(&root().join("reports"), &out);
     resbench::report::write_all(&out).unwrap();
-    let mut opt = usvg::Options::default();
-    opt.fontdb_mut().load_system_fonts();
+    let opt = options();
     let mut svgs: Vec<PathBuf> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|x| x == "svg")).collect();
     svgs.sort();
     let names: Vec<String> = svgs.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
@@ -68,8 +80,7 @@ fn every_report_svg_renders_with_content() {
 
 #[test]
 fn a_blank_or_broken_svg_fails_the_checks() {
-    let mut opt = usvg::Options::default();
-    opt.fontdb_mut().load_system_fonts();
+    let opt = options();
     let dir = std::env::temp_dir().join(format!("resbench-render-neg-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let blank = dir.join("blank.svg");
