@@ -1,15 +1,14 @@
 //! ESN step cost (issue 5 "Speed"): 100 units, 12 inputs, 5000 steps; the machine's dense
-//! matrix–vector throughput at that size (OpenBLAS `dgemv`, this crate's kernel, ndarray's
-//! `dot`); tanh alone; a sweep over 50 – 1 600 units with dense and sparse (SELL-8) W; the `tdl` baseline.
+//! matrix–vector throughput at that size (this crate's kernel, ndarray's `dot`); tanh alone; a
+//! sweep over 50 – 1 600 units with dense and sparse (SELL-8) W; the `tdl` baseline.
 //!
-//! Run: `OPENBLAS_NUM_THREADS=1 cargo bench --bench esn_step -- --noplot`.
+//! Run: `cargo bench --bench esn_step -- --noplot`.
 //! Per-step time = reported time / steps; the `thrpt` of the mat-vec group is in FLOP/s
 //! (2 · rows · cols per mat-vec).
 
 mod common;
 
 use std::hint::black_box;
-use std::os::raw::c_int;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
@@ -19,14 +18,6 @@ use resbench::reservoir::esn::{weights, Esn, EsnParams, Kernel, Matrix, Storage}
 use resbench::reservoir::tdl::{Tdl, TdlParams};
 use resbench::reservoir::Reservoir;
 
-extern "C" {
-    fn cblas_dgemv(
-        order: c_int, trans: c_int, m: c_int, n: c_int, alpha: f64, a: *const f64, lda: c_int,
-        x: *const f64, incx: c_int, beta: f64, y: *mut f64, incy: c_int,
-    );
-}
-const ROW_MAJOR: c_int = 101;
-const NO_TRANS: c_int = 111;
 
 fn uniform(n: usize, d: usize, seed: u64) -> Array2<f64> {
     let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
@@ -43,7 +34,6 @@ fn esn_pair(units: usize, conn: f64, seed: u64) -> (Esn, Esn) {
 }
 
 fn esn_100(c: &mut Criterion) {
-    resbench::readout::blas::single_threaded();
     let steps = 5000;
     let u = uniform(steps, 12, 1);
     let mut g = c.benchmark_group("esn_step_100u_12in");
@@ -60,7 +50,6 @@ fn esn_100(c: &mut Criterion) {
 }
 
 fn matvec_100(c: &mut Criterion) {
-    resbench::readout::blas::single_threaded();
     let n = 100;
     let a = uniform(n, n, 2);
     let x: Vec<f64> = uniform(1, n, 3).into_raw_vec_and_offset().0;
@@ -68,14 +57,6 @@ fn matvec_100(c: &mut Criterion) {
     let mut g = c.benchmark_group("matvec_100x100");
     g.throughput(Throughput::Elements(2 * (n * n) as u64));
     g.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
-    let a_rm = a.as_slice().unwrap();
-    g.bench_function("openblas_dgemv", |b| {
-        b.iter(|| unsafe {
-            cblas_dgemv(ROW_MAJOR, NO_TRANS, n as c_int, n as c_int, 1.0, a_rm.as_ptr(), n as c_int,
-                x.as_ptr(), 1, 0.0, y.as_mut_ptr(), 1);
-            black_box(&y);
-        })
-    });
     let k = Kernel::detect();
     let dense = Matrix::from_dense(a.view(), Storage::Dense);
     g.bench_function(format!("resbench_dense_{k:?}"), |b| {
@@ -120,7 +101,6 @@ fn matvec_100(c: &mut Criterion) {
 }
 
 fn sweep(c: &mut Criterion) {
-    resbench::readout::blas::single_threaded();
     let steps = 500;
     let u = uniform(steps, 12, 4);
     let mut g = c.benchmark_group("esn_sweep_conn0.1_500steps");

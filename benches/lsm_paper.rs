@@ -1,6 +1,6 @@
 //! The paper's LSM over 5000 patterns (300 s biological, 3,000,010 steps; NEST 3.10 ≈ 6.2 s
 //! CPU, goal ≤ 0.15 s), and larger liquids (1,000 and 10,000 neurons, fewer patterns) for the
-//! per-step cost. Run: `OPENBLAS_NUM_THREADS=1 cargo bench --bench lsm_paper -- --noplot`.
+//! per-step cost. Run: `cargo bench --bench lsm_paper -- --noplot`.
 //!
 //! Cost model (measured on the shared 2-core machine, load ≈ 2.5, branch `perf`): paper network
 //! ≈ 87 ns per step (30 neurons padded to 32 = four AVX-512 vectors, 0.89 spike deliveries per

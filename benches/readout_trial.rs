@@ -2,7 +2,7 @@
 //! → 4 outputs, p = 12 … 800), and one full trial (encode → reservoir → ridge → metrics) of each
 //! baseline model and of the paper LSM on the committed flat dataset (5000 samples).
 //!
-//! Run: `OPENBLAS_NUM_THREADS=1 cargo bench --bench readout_trial -- --noplot`.
+//! Run: `cargo bench --bench readout_trial -- --noplot`.
 
 mod common;
 

@@ -24,6 +24,7 @@ pub mod cpu_time;
 pub mod data;
 pub mod error;
 pub mod experiment;
+pub mod linalg;
 pub mod metrics;
 pub mod readout;
 pub mod report;

@@ -6,16 +6,20 @@
 //! ŷ = X̃ W
 //! ```
 //!
-//! Solved by Cholesky of X̃ᵀX̃ + k·I. Documented fallback: when k = 0 (plain least squares, as
+//! Solved by Cholesky of X̃ᵀX̃ + k·I (`crate::linalg`, plain loops in a fixed order, so the weights
+//! are the same bits on every machine). Documented fallback: when k = 0 (plain least squares, as
 //! IGITUGraz's `lstsq`), or when the Cholesky factorisation fails (rank-deficient states with a
-//! vanishing k, e.g. silent neurons giving zero columns), the same minimiser is computed by SVD
-//! least squares of the augmented system [X̃; √k·I] W = [Y; 0], which returns the minimum-norm
-//! solution. Weights are checked finite; a non-finite result is an error, never NaN weights.
+//! vanishing k, e.g. silent neurons giving zero columns), the minimum-norm minimiser
+//! W = (X̃ᵀX̃ + k·I)⁺ X̃ᵀY is computed from the symmetric eigen-decomposition of X̃ᵀX̃ + k·I,
+//! eigenvalues at or below (p+1)·ε·λ_max counting as zero. (The Gram matrix squares the
+//! condition number; the fallback serves degenerate states, where that is the price of one
+//! order-fixed solver.) Weights are checked finite; a non-finite result is an error, never NaN
+//! weights.
 
-use ndarray::{concatenate, s, Array1, Array2, ArrayView2, Axis};
-use ndarray_linalg::{FactorizeCInto, LeastSquaresSvdInto, SolveC, UPLO};
+use ndarray::{Array2, ArrayView2};
 
 use crate::error::{Error, Result};
+use crate::linalg::{gram_with_bias, mul_add_bias, Cholesky, Square, SymEigen};
 
 /// Ridge hyperparameters (ReservoirPy's `Ridge(ridge=…)`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -36,8 +40,8 @@ impl Default for Ridge {
 pub enum Solver {
     /// Normal equations, Cholesky.
     Cholesky,
-    /// Augmented least squares by SVD (k = 0 or Cholesky failed).
-    Svd,
+    /// Minimum-norm solution from the symmetric eigen-decomposition (k = 0 or Cholesky failed).
+    Eigen,
 }
 
 /// A fitted ridge readout.
@@ -49,8 +53,9 @@ pub struct FittedRidge {
     pub solver: Solver,
 }
 
-fn with_bias(x: ArrayView2<f64>) -> Array2<f64> {
-    concatenate![Axis(1), x, Array2::<f64>::ones((x.nrows(), 1))]
+/// Row-major entries of a 2-D view.
+fn row_major(x: ArrayView2<f64>) -> Vec<f64> {
+    x.iter().copied().collect()
 }
 
 impl Ridge {
@@ -72,57 +77,65 @@ impl Ridge {
         if x.iter().chain(y.iter()).any(|v| !v.is_finite()) {
             return Err(Error::numerical("ridge fit", "states or targets contain NaN or infinity"));
         }
-        super::blas::single_threaded();
-        let xa = with_bias(x);
-        let p = xa.ncols();
-        let (weights, solver) = if self.ridge > 0.0 {
-            match self.cholesky(&xa, y) {
-                Some(w) => (w, Solver::Cholesky),
-                None => (self.svd(&xa, y)?, Solver::Svd),
-            }
-        } else {
-            (self.svd(&xa, y)?, Solver::Svd)
+        let (n, p, q) = (x.nrows(), x.ncols(), y.ncols());
+        let (mut a, b) = gram_with_bias(&row_major(x), n, p, &row_major(y), q);
+        a.add_diagonal(self.ridge);
+        let chol = if self.ridge > 0.0 { cholesky(&a, &b, q) } else { None };
+        let (w, solver) = match chol {
+            Some(w) => (w, Solver::Cholesky),
+            None => (min_norm(&a, &b, q)?, Solver::Eigen),
         };
-        debug_assert_eq!(weights.nrows(), p);
-        if weights.iter().any(|v| !v.is_finite()) {
+        if w.iter().any(|v| !v.is_finite()) {
             return Err(Error::numerical("ridge fit", "the solution is not finite"));
         }
+        let weights = Array2::from_shape_vec((p + 1, q), w).expect("(p+1) × q weights");
         Ok(FittedRidge { weights, solver })
     }
+}
 
-    fn cholesky(&self, xa: &Array2<f64>, y: ArrayView2<f64>) -> Option<Array2<f64>> {
-        let mut a = xa.t().dot(xa);
-        a.diag_mut().mapv_inplace(|d| d + self.ridge);
-        let b = xa.t().dot(&y);
-        let l = a.factorizec_into(UPLO::Lower).ok()?;
-        let mut w = Array2::<f64>::zeros(b.raw_dim());
-        for (j, col) in b.columns().into_iter().enumerate() {
-            let sol: Array1<f64> = l.solvec(&col.to_owned()).ok()?;
-            w.column_mut(j).assign(&sol);
+/// Column-wise solve of A W = B (B row-major m × q) by Cholesky; `None` if A is not numerically
+/// positive definite or the solution is not finite.
+fn cholesky(a: &Square, b: &[f64], q: usize) -> Option<Vec<f64>> {
+    let c = Cholesky::factor(a)?;
+    let m = a.n();
+    let mut w = vec![0.0; m * q];
+    let mut col = vec![0.0; m];
+    for o in 0..q {
+        for i in 0..m {
+            col[i] = b[i * q + o];
         }
-        w.iter().all(|v| v.is_finite()).then_some(w)
+        c.solve_in_place(&mut col);
+        for i in 0..m {
+            w[i * q + o] = col[i];
+        }
     }
+    w.iter().all(|v| v.is_finite()).then_some(w)
+}
 
-    fn svd(&self, xa: &Array2<f64>, y: ArrayView2<f64>) -> Result<Array2<f64>> {
-        let p = xa.ncols();
-        let (a, b) = if self.ridge > 0.0 {
-            let sq = Array2::<f64>::eye(p) * self.ridge.sqrt();
-            (concatenate![Axis(0), xa.view(), sq.view()], concatenate![Axis(0), y, Array2::zeros((p, y.ncols())).view()])
-        } else {
-            (xa.clone(), y.to_owned())
-        };
-        let r = a
-            .least_squares_into(b)
-            .map_err(|e| Error::numerical("ridge fit (SVD least squares)", e.to_string()))?;
-        Ok(r.solution.slice(s![..p, ..]).to_owned())
+/// W = A⁺ B, column by column.
+fn min_norm(a: &Square, b: &[f64], q: usize) -> Result<Vec<f64>> {
+    let m = a.n();
+    let e = SymEigen::new(a)
+        .ok_or_else(|| Error::numerical("ridge fit (eigen-decomposition)", "the Jacobi sweeps did not converge"))?;
+    let tol = m as f64 * f64::EPSILON;
+    let mut w = vec![0.0; m * q];
+    for o in 0..q {
+        let col: Vec<f64> = (0..m).map(|i| b[i * q + o]).collect();
+        for (i, v) in e.pseudo_solve(&col, tol).into_iter().enumerate() {
+            w[i * q + o] = v;
+        }
     }
+    Ok(w)
 }
 
 impl FittedRidge {
     /// Predict targets from states (n × p).
     pub fn predict(&self, x: ArrayView2<f64>) -> Array2<f64> {
-        let p = self.weights.nrows() - 1;
-        x.dot(&self.weights.slice(s![..p, ..])) + &self.weights.row(p)
+        let (n, p, q) = (x.nrows(), self.weights.nrows() - 1, self.weights.ncols());
+        let w = row_major(self.weights.view());
+        let mut out = vec![0.0; n * q];
+        mul_add_bias(&row_major(x), n, p, &w, q, &mut out);
+        Array2::from_shape_vec((n, q), out).expect("n × outputs predictions")
     }
 
     /// Number of trainable weights (including the bias row).
@@ -134,7 +147,7 @@ impl FittedRidge {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ndarray::{array, Array2};
+    use ndarray::{array, s, Array2};
 
     fn design(n: usize) -> Array2<f64> {
         Array2::from_shape_fn((n, 3), |(i, j)| ((i * (j + 2)) as f64 * 0.37).sin() + j as f64 * 0.1)
@@ -189,13 +202,20 @@ mod solver_agreement {
     use ndarray::Array2;
 
     #[test]
-    fn cholesky_and_svd_paths_give_the_same_ridge_solution() {
+    fn cholesky_and_eigen_paths_give_the_same_ridge_solution() {
         let x = Array2::from_shape_fn((300, 5), |(i, j)| ((i * (j + 3)) as f64 * 0.11).cos() * (j + 1) as f64);
         let y = Array2::from_shape_fn((300, 2), |(i, j)| ((i + 7 * j) as f64 * 0.05).sin() * 10.0 + 3.0);
-        let r = Ridge { ridge: 0.7 };
-        let xa = with_bias(x.view());
-        let c = r.cholesky(&xa, y.view()).unwrap();
-        let s = r.svd(&xa, y.view()).unwrap();
-        assert!((&c - &s).iter().all(|e| e.abs() < 1e-8), "{c:?}\n{s:?}");
+        let (mut a, b) = gram_with_bias(&row_major(x.view()), 300, 5, &row_major(y.view()), 2);
+        a.add_diagonal(0.7);
+        let c = cholesky(&a, &b, 2).unwrap();
+        let e = min_norm(&a, &b, 2).unwrap();
+        assert!(c.iter().zip(&e).all(|(u, v)| (u - v).abs() < 1e-8), "{c:?}\n{e:?}");
+        // Both satisfy the normal equations (X̃ᵀX̃ + kI) W = X̃ᵀY.
+        for o in 0..2 {
+            for i in 0..6 {
+                let r: f64 = (0..6).map(|k| a.get(i, k) * c[k * 2 + o]).sum::<f64>() - b[i * 2 + o];
+                assert!(r.abs() < 1e-8 * b[i * 2 + o].abs().max(1.0), "residual {r}");
+            }
+        }
     }
 }

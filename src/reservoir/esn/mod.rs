@@ -7,9 +7,9 @@
 //! ```
 //!
 //! u(t) are the torques encoded with [`Encoding::UNIT`] ([−1, 1], 0 N·m ↦ 0). W is sparse
-//! (N(0, 1) entries, density `rc_connectivity`) rescaled so that its largest |eigenvalue|, from
-//! LAPACK, equals `sr`; W_in = [bias | inputs] has ±`bias` / ±`input_scaling` entries with
-//! density `input_connectivity` ([`weights`]). For sr < 1 and tanh's slope ≤ 1 the network
+//! (N(0, 1) entries, density `rc_connectivity`) rescaled so that its largest |eigenvalue| (from
+//! all its eigenvalues, `crate::linalg`) equals `sr`; W_in = [bias | inputs] has ±`bias` /
+//! ±`input_scaling` entries with density `input_connectivity` ([`weights`]). For sr < 1 and tanh's slope ≤ 1 the network
 //! forgets its initial state (echo state property); the first `washout` states are transients.
 //!
 //! **Hyperparameters of \[21\] are not published.** The defaults here are ReservoirPy's (and

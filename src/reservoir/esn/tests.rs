@@ -44,7 +44,7 @@ fn no_convergence_for_large_spectral_radius() {
     assert!(dist(a.row(99), b.row(99)) > 1e-3);
 }
 
-/// ρ(W) of the built matrix equals `sr` to 1e-9, by LAPACK and by an independent power
+/// ρ(W) of the built matrix equals `sr` to 1e-9, by the Hessenberg QR and by an independent power
 /// iteration estimate (‖Wᵏv‖^(1/k), loose).
 #[test]
 fn spectral_radius_equals_sr() {

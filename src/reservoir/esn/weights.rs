@@ -3,8 +3,8 @@
 //!
 //! - W (units × units): `normal` — exactly round(rc_connectivity · units²) entries (at least
 //!   one) at distinct uniformly drawn positions, each N(0, 1); then rescaled by sr / ρ(W), ρ the
-//!   largest |eigenvalue| computed by LAPACK (`dgeev` through ndarray-linalg's `eigvals`) on the
-//!   dense copy — not estimated by power iteration.
+//!   largest |eigenvalue| of the dense copy from all its eigenvalues (Hessenberg QR,
+//!   `crate::linalg::eigvals`, the same bits on every machine) — not estimated by power iteration.
 //! - W_in (units × (1 + inputs)): `bernoulli` — column 0 is the bias column (scaled by `bias`),
 //!   columns 1.. the inputs (scaled by `input_scaling`); round(input_connectivity · size)
 //!   entries of each part (at least one) are ±1 with probability ½ each.
@@ -13,7 +13,6 @@
 //! inputs never changes W.
 
 use ndarray::{Array2, ArrayView2};
-use ndarray_linalg::EigVals;
 use rand::seq::index;
 use rand::RngExt;
 use rand_distr::StandardNormal;
@@ -37,9 +36,11 @@ fn positions<R: rand::Rng>(rng: &mut R, rows: usize, cols: usize, nnz: usize) ->
 
 /// Largest |eigenvalue| of a square matrix.
 pub fn spectral_radius(a: ArrayView2<f64>) -> Result<f64> {
-    crate::readout::blas::single_threaded();
-    let ev = a.eigvals().map_err(|e| Error::numerical("ESN spectral radius (LAPACK dgeev)", e.to_string()))?;
-    Ok(ev.iter().fold(0.0f64, |m, z| m.max(z.norm())))
+    if a.nrows() != a.ncols() {
+        return Err(Error::numerical("ESN spectral radius", format!("W is {} × {}, not square", a.nrows(), a.ncols())));
+    }
+    let sq = crate::linalg::Square::from_row_major(a.nrows(), a.iter().copied().collect());
+    crate::linalg::spectral_radius(&sq).map_err(|e| Error::numerical("ESN spectral radius", e.to_string()))
 }
 
 /// Draws tried before a nilpotent W (ρ = 0, possible for tiny, very sparse reservoirs) is an
