@@ -15,11 +15,13 @@
 pub mod cholesky;
 pub mod eigvals;
 pub mod gram;
+pub mod svd;
 pub mod sym_eigen;
 
 pub use cholesky::Cholesky;
 pub use eigvals::{eigenvalues, spectral_radius};
 pub use gram::{gram_with_bias, mul_add_bias};
+pub use svd::ThinSvd;
 pub use sym_eigen::SymEigen;
 
 /// An owned, row-major, square matrix.
