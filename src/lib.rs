@@ -25,6 +25,7 @@ pub mod data;
 pub mod diagnostics;
 pub mod error;
 pub mod experiment;
+pub mod linalg;
 pub mod metrics;
 pub mod readout;
 pub mod report;

@@ -29,7 +29,6 @@
 //! and the states' condition number is not squared (as in the normal equations).
 
 use ndarray::{Array1, Array2, ArrayView2, Axis};
-use ndarray_linalg::{JobSvd, SVDDC};
 
 use crate::error::{Error, Result};
 
@@ -78,17 +77,20 @@ pub fn memory_capacity(states: ArrayView2<f64>, u: &[f64], washout: usize, max_l
     let x = states.slice(ndarray::s![washout.., ..]);
     let mean = x.mean_axis(Axis(0)).unwrap_or_else(|| Array1::zeros(p));
     let xc: Array2<f64> = &x - &mean.insert_axis(Axis(0));
-    let (uu, s, _) = if p == 0 || t == 0 {
-        (None, Array1::zeros(0), None)
+    let svd = if p == 0 || t == 0 {
+        None
     } else {
-        crate::readout::blas::single_threaded();
-        xc.svddc(JobSvd::Some).map_err(|e| Error::numerical("memory capacity SVD", e.to_string()))?
+        let a: Vec<f64> = xc.iter().copied().collect();
+        Some(
+            crate::linalg::ThinSvd::new(&a, t, p)
+                .ok_or_else(|| Error::numerical("memory capacity SVD", "the Jacobi sweeps did not converge"))?,
+        )
     };
-    let r = numerical_rank(s.as_slice().unwrap_or(&[]), t, p);
+    let r = numerical_rank(svd.as_ref().map(|d| d.s.as_slice()).unwrap_or(&[]), t, p);
     if t < r + 3 {
         return Err(Error::param("memory capacity samples", t, &format!("more than the state rank {r} + 2")));
     }
-    let ur = uu.map(|m| m.slice(ndarray::s![.., ..r]).to_owned()).unwrap_or_else(|| Array2::zeros((t, 0)));
+    let ur = Array2::from_shape_fn((t, r), |(i, j)| svd.as_ref().map_or(0.0, |d| d.u(j)[i]));
     let mut per_lag = Vec::with_capacity(max_lag + 1);
     for k in 0..=max_lag {
         let y: Array1<f64> = (washout..n).map(|i| u[i - k]).collect();

@@ -19,7 +19,6 @@
 //! memory-capacity lag range, so a stream is as long as the memory being measured.
 
 use ndarray::{Array2, Axis};
-use ndarray_linalg::SVD;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
@@ -66,9 +65,13 @@ fn singular_values(m: &Array2<f64>) -> Result<Vec<f64>> {
     if m.is_empty() {
         return Ok(vec![]);
     }
-    crate::readout::blas::single_threaded();
-    let (_, s, _) = m.svd(false, false).map_err(|e| Error::numerical("kernel quality SVD", e.to_string()))?;
-    Ok(s.to_vec())
+    // Singular values of M equal those of Mᵀ; decompose whichever is tall.
+    let (rows, cols) = m.dim();
+    let (a, r, c): (Vec<f64>, usize, usize) =
+        if rows >= cols { (m.iter().copied().collect(), rows, cols) } else { (m.t().iter().copied().collect(), cols, rows) };
+    let svd = crate::linalg::ThinSvd::new(&a, r, c)
+        .ok_or_else(|| Error::numerical("kernel quality SVD", "the Jacobi sweeps did not converge"))?;
+    Ok(svd.s)
 }
 
 /// KQ and GR of `model` with `streams` streams of `len` samples and noise amplitude `noise`.
