@@ -43,7 +43,7 @@ fn esn_pair(units: usize, conn: f64, seed: u64) -> (Esn, Esn) {
 }
 
 fn esn_100(c: &mut Criterion) {
-    resbench::readout::blas::single_threaded();
+    resbench::linalg::single_threaded();
     let steps = 5000;
     let u = uniform(steps, 12, 1);
     let mut g = c.benchmark_group("esn_step_100u_12in");
@@ -60,7 +60,7 @@ fn esn_100(c: &mut Criterion) {
 }
 
 fn matvec_100(c: &mut Criterion) {
-    resbench::readout::blas::single_threaded();
+    resbench::linalg::single_threaded();
     let n = 100;
     let a = uniform(n, n, 2);
     let x: Vec<f64> = uniform(1, n, 3).into_raw_vec_and_offset().0;
@@ -120,7 +120,7 @@ fn matvec_100(c: &mut Criterion) {
 }
 
 fn sweep(c: &mut Criterion) {
-    resbench::readout::blas::single_threaded();
+    resbench::linalg::single_threaded();
     let steps = 500;
     let u = uniform(steps, 12, 4);
     let mut g = c.benchmark_group("esn_sweep_conn0.1_500steps");

@@ -33,7 +33,8 @@ fn full_trial(c: &mut Criterion) {
     let ds = csv::read_dataset(&path, 100).unwrap();
     let split = Split::chronological(ds.len(), 0.8, 0.0, 10).unwrap();
     let mut g = c.benchmark_group("full_trial_5000");
-    for name in ["identity", "tdl", "esn", "lsm"] {
+    for spec in reservoir::REGISTRY {
+        let name = spec.name;
         let model = reservoir::build(name, &ParamMap::new(), 1).unwrap();
         let spec = TrialSpec { dataset: &ds, split: split.clone(), ridge: Ridge::default(), faults: vec![] };
         g.bench_function(name, |b| b.iter(|| run_trial(model.as_ref(), black_box(&spec)).unwrap()));

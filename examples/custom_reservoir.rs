@@ -2,8 +2,9 @@
 //!
 //! `ema` keeps exponential moving averages of every input channel at a few time constants, a
 //! cheap linear "reservoir" with memory. It implements `resbench::reservoir::Reservoir`, is
-//! added to the harness with `Kinds::add`, and is then named in a config like any registered
-//! kind (`kind = "ema"`). Run: `cargo run --release --example custom_reservoir`; the report goes
+//! added to the harness with `Kinds::add` (its builder receives the parameters, the number of
+//! input channels and a seed), and is then named in a config like any registered kind
+//! (`kind = "ema"`); the report gets the same kinds (`report::write_all_with`). Run: `cargo run --release --example custom_reservoir`; the report goes
 //! to `target/custom_reservoir/REPORT.md`.
 
 use std::path::Path;
@@ -29,6 +30,7 @@ impl Default for EmaParams {
 
 struct Ema {
     alphas: Vec<f64>,
+    inputs: usize,
 }
 
 impl Reservoir for Ema {
@@ -36,10 +38,10 @@ impl Reservoir for Ema {
         "ema"
     }
     fn input_dim(&self) -> usize {
-        12
+        self.inputs
     }
     fn state_dim(&self) -> usize {
-        12 * self.alphas.len()
+        self.inputs * self.alphas.len()
     }
     fn neurons(&self) -> usize {
         0
@@ -52,31 +54,31 @@ impl Reservoir for Ema {
     }
     fn run(&self, u: ArrayView2<f64>) -> resbench::Result<Run> {
         check_inputs(self, u)?;
-        let k = self.alphas.len();
-        let mut s = Array2::<f64>::zeros((u.nrows(), 12 * k));
-        let mut m = vec![0.0; 12 * k];
+        let (k, d) = (self.alphas.len(), self.inputs);
+        let mut s = Array2::<f64>::zeros((u.nrows(), d * k));
+        let mut m = vec![0.0; d * k];
         for (t, row) in u.rows().into_iter().enumerate() {
             for (b, a) in self.alphas.iter().enumerate() {
-                for c in 0..12 {
-                    let i = b * 12 + c;
+                for c in 0..d {
+                    let i = b * d + c;
                     m[i] += a * (row[c] - m[i]);
                     s[[t, i]] = m[i];
                 }
             }
         }
-        Ok(Run { states: s, ops: Ops { multiply_adds: (2 * u.nrows() * 12 * k) as u64, ..Ops::default() } })
+        Ok(Run { states: s, ops: Ops { multiply_adds: (2 * u.nrows() * d * k) as u64, ..Ops::default() } })
     }
 }
 
-fn build(p: &ParamMap, _seed: u64) -> resbench::Result<Box<dyn Reservoir>> {
+fn build(p: &ParamMap, input_dim: usize, _seed: u64) -> resbench::Result<Box<dyn Reservoir>> {
     let ep: EmaParams = params::from_map("ema", p)?;
     if ep.alphas.is_empty() {
         return Err(resbench::Error::param("alphas", "[]", "at least one smoothing factor"));
     }
     for a in &ep.alphas {
-        params::check::in_range("alphas", *a, f64::MIN_POSITIVE, 1.0)?;
+        resbench::validate::in_range("alphas", *a, f64::MIN_POSITIVE, 1.0)?;
     }
-    Ok(Box::new(Ema { alphas: ep.alphas }))
+    Ok(Box::new(Ema { alphas: ep.alphas, inputs: input_dim }))
 }
 
 const CONFIG: &str = r#"
@@ -110,7 +112,7 @@ fn main() -> resbench::Result<()> {
     let h = Harness::from_text(CONFIG, Path::new("custom_reservoir.toml"), out, kinds)?;
     let s = h.reproduce()?;
     println!("{} test trials run, {} reused", s.final_.ran, s.final_.skipped);
-    let report = resbench::report::write_all(out)?;
+    let report = resbench::report::write_all_with(out, h.kinds())?;
     println!("report: {}", report.display());
     Ok(())
 }

@@ -18,19 +18,38 @@
 //!                                                  ▼
 //!                  metrics (MSE, STD, R per leg) → results store → tables, figures, REPORT.md
 //! ```
+//!
+//! Layers point one way (each uses only those below it; `docs/architecture.md`):
+//!
+//! ```text
+//! report        tables, figures, REPORT.md, from <out>/ files alone
+//! experiment    harness: plan, runner, trials, frontier stages (writes <out>/)
+//! selection     pure choices over result rows: grid, search, ridge, successive halving
+//! results       on-disk formats: results.csv, timings.csv, traces, spike traces
+//! config        the experiment TOML, validated
+//! reservoir     the Reservoir trait, models (lsm, esn, identity, tdl), kinds, search spaces
+//! readout · snn · sim · scenario · data · metrics · linalg · validate · seed · error
+//! nest          NEST export/replay tooling (beside the pipeline, on snn and reservoir::lsm)
+//! ```
 
 pub mod atomic_file;
+pub mod config;
 pub mod cpu_time;
 pub mod data;
 pub mod error;
 pub mod experiment;
+pub mod linalg;
 pub mod metrics;
+pub mod nest;
 pub mod readout;
 pub mod report;
 pub mod reservoir;
+pub mod results;
 pub mod scenario;
 pub mod seed;
+pub mod selection;
 pub mod sim;
 pub mod snn;
+pub mod validate;
 
 pub use error::{Error, Result};

@@ -1,13 +1,14 @@
-//! `reservoir::lsm::export`: exporting an LSM and loading the directory with the replay loader
+//! `nest::export`: exporting an LSM and loading the directory with the replay loader
 //! gives the same network, and re-running it on the loaded noise and input gives the same states
 //! as `Lsm::run` for that seed (checks the export independently of NEST).
 
 use ndarray::Array2;
-use resbench::reservoir::lsm::{export, Lsm, LsmParams};
+use resbench::nest::export;
+use resbench::reservoir::lsm::{Lsm, LsmParams};
 use resbench::reservoir::Reservoir;
 use resbench::snn::liquid_state::LiquidState;
 use resbench::snn::poisson::{NoTrains, Replayed};
-use resbench::snn::replay::Case;
+use resbench::nest::replay::Case;
 use resbench::snn::sim::simulate;
 
 fn inputs(n: usize) -> Array2<f64> {

@@ -8,11 +8,12 @@ use std::path::{Path, PathBuf};
 
 use resbench::data::csv::read_dataset;
 use resbench::experiment::plan;
-use resbench::experiment::search;
 use resbench::experiment::{run_trial, Harness, Kinds, TrialSpec};
 use resbench::readout::Ridge;
-use resbench::report::{self, results_store};
+use resbench::report;
 use resbench::reservoir::{self, ParamMap};
+use resbench::results::store as results_store;
+use resbench::selection::frontier as search;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -39,7 +40,7 @@ fn frontier(out: &Path, seed: u64, threads: usize) -> Harness {
     let h = Harness::from_text(&quick(seed), Path::new("configs/quick.toml"), out, Kinds::registry()).unwrap();
     h.save_config().unwrap();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-    let r = pool.install(|| search::run(&h, None)).unwrap();
+    let r = pool.install(|| h.run_frontier(None)).unwrap();
     assert_eq!(r.skipped, vec!["hard".to_string()]);
     assert!(r.search.ran > 0 && r.test.ran > 0);
     report::write_all(out).unwrap();
@@ -69,7 +70,7 @@ fn same_seed_same_trajectory_report_from_store_and_search_beats_paper_lsm() {
 
     // Rung 0 scores all 6 candidates on 1 seed, rung 1 the best ⌈6/3⌉ = 2 on 3 seeds.
     let rows = results_store::read(&a.join("results.csv")).unwrap();
-    let tr = search::trajectories(&h.config, &rows).unwrap();
+    let tr = search::trajectories(&h.config, h.kinds(), &rows).unwrap();
     let flat: Vec<_> = tr.iter().filter(|s| s.dataset == "flat").collect();
     assert_eq!(flat.len(), 4);
     for s in &flat {

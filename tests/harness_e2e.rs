@@ -1,9 +1,8 @@
 //! End-to-end: configs/quick.toml on the fixture, through the harness API, with the registered
-//! models (lsm, esn, identity, tdl) and the LSM spike hook of `reproduce`.
+//! models (lsm, esn, identity, tdl); the figure model (an LSM) records its own spike trace.
 
 use std::path::{Path, PathBuf};
 
-use resbench::experiment::spike_trace::lsm_spike_hook;
 use resbench::experiment::{Harness, Kinds};
 use resbench::report;
 
@@ -23,7 +22,7 @@ fn fresh(name: &str) -> PathBuf {
 
 fn harness(out: &Path) -> Harness {
     std::env::set_current_dir(root()).unwrap();
-    Harness::new(&root().join("configs/quick.toml"), out, kinds()).unwrap().with_spike_hook(lsm_spike_hook())
+    Harness::new(&root().join("configs/quick.toml"), out, kinds()).unwrap()
 }
 
 fn reproduce(out: &Path, threads: usize) -> resbench::experiment::Summary {
@@ -94,8 +93,8 @@ fn quick_reproduction_end_to_end() {
     }
     assert!(md.contains("0.015") && md.contains("6.81"), "paper values beside ours");
     // trace of the window figure marks exactly the configured test samples 20..80 faulty
-    let tr = report::traces::Trace::read(&a.join("traces/lsm_small_flat_window_FR_20_80.csv")).unwrap();
-    let test = tr.indices("test");
+    let tr = resbench::results::Trace::read(&a.join("traces/lsm_small_flat_window_FR_20_80.csv")).unwrap();
+    let test = tr.indices(resbench::results::Part::Test);
     let faulty: Vec<usize> = test.iter().copied().filter(|&i| tr.faulty[i]).collect();
     assert_eq!(faulty, (test[0] + 20..test[0] + 80).collect::<Vec<_>>());
 

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use resbench::snn::replay::Case;
+use resbench::nest::replay::Case;
 
 #[test]
 fn nest_reference_run_is_reproduced_exactly() {

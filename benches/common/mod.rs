@@ -11,7 +11,7 @@ use criterion::Criterion;
 
 /// The shared criterion configuration.
 pub fn criterion() -> Criterion {
-    resbench::readout::blas::single_threaded();
+    resbench::linalg::single_threaded();
     Criterion::default()
         .sample_size(10)
         .warm_up_time(Duration::from_secs(1))

@@ -13,7 +13,9 @@
 //! training range map beyond the interval: nothing is clipped. A channel that is constant zero
 //! on the training part gets s_c = 1 (so it maps to `centre`).
 
-use ndarray::{Array1, Array2, ArrayView2, Axis};
+use std::ops::Range;
+
+use ndarray::{s, Array1, Array2, ArrayView2, Axis};
 
 /// How a model wants its torques scaled.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -40,6 +42,12 @@ impl Encoding {
             if m > 0.0 && m.is_finite() { m } else { 1.0 }
         });
         FittedEncoding { encoding: self, scale }
+    }
+
+    /// Fit on the training rows `train` of a whole torque sequence (n × channels, N·m): the one
+    /// place where every caller (trial, spike recording, NEST export) fits its encoding.
+    pub fn fit_on(self, torques: ArrayView2<f64>, train: Range<usize>) -> FittedEncoding {
+        self.fit(torques.slice(s![train, ..]))
     }
 }
 

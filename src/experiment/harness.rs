@@ -2,38 +2,36 @@
 //! reproduction (`resbench reproduce`, `resbench grid`, `examples/custom_reservoir.rs`):
 //!
 //! ```text
-//! Harness::new ─ validate config, load datasets, build every model once (bad params fail here)
+//! Harness::new ─ validate config, load datasets (once, frontier ones too), build every model
+//!   │            once (bad params fail here)
 //!   ├─ stage 1: grid + search trials (validation tail)      → results.csv
 //!   ├─ stage 2: ridge trials of the chosen structures       → results.csv
 //!   ├─ stage 3: final trials, ≥ 10 seeds, test set, faults  → results.csv, traces/*.csv
-//!   └─ spike hook (Figs. 6–7), when a spiking model is connected → traces/spikes.csv
+//!   ├─ spike trace of the figure model, if it spikes        → traces/spikes.csv (Figs. 6–7)
+//!   └─ frontier: pending rungs, then winners on test        → results.csv
 //! ```
 //!
-//! The config is copied to `<out>/config.toml` so that `resbench report` needs `<out>` alone.
+//! What to run at each stage is chosen by `crate::selection` from the rows so far; the harness
+//! runs it. The config is copied to `<out>/config.toml` so that `resbench report` needs `<out>`
+//! alone.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
-use crate::data::split::Split;
+use crate::config::{Config, ModelRun};
 use crate::error::{Error, Result};
-use crate::report::results_store::{self, RESULTS};
-use crate::report::spikes::SpikeTrace;
+use crate::reservoir::Kinds;
+use crate::results::store::{self, RESULTS};
+use crate::results::traces::SPIKES;
+use crate::results::CONFIG_COPY;
+use crate::selection::stages as selection;
 
-use super::config::Config;
-use super::kinds::Kinds;
-use super::plan::{self, ModelRun, Terrain};
+use super::frontier::{self, FrontierRun};
+use super::plan::{self, Terrain};
 use super::runner::{self, RunStats};
-use super::selection;
 
-/// File name of the config copy inside the output directory.
-pub const CONFIG_COPY: &str = "config.toml";
-/// File name of the spike trace (Figs. 6, 7) inside `<out>/traces/`.
-pub const SPIKES: &str = "spikes.csv";
-
-/// Records the spikes of one run of a spiking model: (selected model, terrain, split, seed) →
-/// spike times per neuron and readout times, or `None` if the model does not spike. This is the
-/// hook for the LSM's recorded-run API (Figs. 6 and 7); see [`Harness::with_spike_hook`].
-pub type SpikeHook = Arc<dyn Fn(&ModelRun, &Terrain, &Split, u64) -> Result<Option<SpikeTrace>> + Send + Sync>;
+/// Test patterns of the figure model's spike trace (Figs. 6–7): the first 200, so that
+/// `reports/traces/spikes.csv` stays small enough to commit.
+pub const SPIKE_PATTERNS: usize = 200;
 
 /// A validated experiment ready to run.
 pub struct Harness {
@@ -43,8 +41,9 @@ pub struct Harness {
     file: PathBuf,
     kinds: Kinds,
     terrains: Vec<Terrain>,
+    frontier_terrains: Vec<Terrain>,
+    frontier_missing: Vec<(String, PathBuf)>,
     out: PathBuf,
-    spike_hook: Option<SpikeHook>,
 }
 
 /// What a reproduction ran, stage by stage.
@@ -56,7 +55,7 @@ pub struct Summary {
     /// The selected models, in config order.
     pub selected: Vec<ModelRun>,
     /// The accuracy–efficiency frontier (`[frontier]`), if configured.
-    pub frontier: super::search::FrontierRun,
+    pub frontier: FrontierRun,
 }
 
 impl Harness {
@@ -72,8 +71,20 @@ impl Harness {
         let cerr = |msg: String| Error::Config { file: file.to_path_buf(), msg };
         for m in &config.models {
             if !kinds.knows(&m.kind) {
-                let e = kinds.build(&m.kind, &m.params, 1).err().map(|e| e.to_string()).unwrap_or_default();
+                let e = kinds.build(&m.kind, &m.params, 1, 1).err().map(|e| e.to_string()).unwrap_or_default();
                 return Err(cerr(format!("key `models.kind` = \"{}\" (model `{}`): {e}", m.kind, m.name)));
+            }
+        }
+        if let Some(fr) = &config.frontier {
+            for m in &fr.models {
+                let mc = config.model(m).expect("frontier models are validated");
+                if kinds.search_space(&mc.kind).is_none() {
+                    return Err(cerr(format!(
+                        "key `frontier.models` = {m}: expected a model of a searchable kind ({}), not `{}`",
+                        kinds.searchable().join(", "),
+                        mc.kind
+                    )));
+                }
             }
         }
         let mut terrains = vec![];
@@ -92,16 +103,21 @@ impl Harness {
                 }
             }
         }
-        let h = Harness { config, text: text.to_string(), file: file.to_path_buf(), kinds, terrains, out: out.to_path_buf(), spike_hook: None };
+        let (mut frontier_terrains, mut frontier_missing) = (vec![], vec![]);
+        for d in config.frontier.iter().flat_map(|fr| &fr.datasets) {
+            if let Some(t) = terrains.iter().find(|t| t.name == d.name) {
+                frontier_terrains.push(t.clone());
+            } else if d.path.exists() {
+                frontier_terrains.push(Terrain::load(&d.name, &d.path)?);
+            } else {
+                frontier_missing.push((d.name.clone(), d.path.clone()));
+            }
+        }
+        let h = Harness { config, text: text.to_string(), file: file.to_path_buf(), kinds, terrains, frontier_terrains, frontier_missing, out: out.to_path_buf() };
         h.check_models()?;
-        h.check_store()?;
+        check_terrains(&h.out, &h.terrains)?;
+        check_terrains(&h.out, &h.frontier_terrains)?;
         Ok(h)
-    }
-
-    /// Connect the spike recorder for Figs. 6 and 7.
-    pub fn with_spike_hook(mut self, hook: SpikeHook) -> Self {
-        self.spike_hook = Some(hook);
-        self
     }
 
     /// The loaded terrains, in config order.
@@ -109,9 +125,19 @@ impl Harness {
         &self.terrains
     }
 
+    /// The frontier's terrains that exist (in `[frontier]` order), and the missing ones (name, path).
+    pub fn frontier_terrains(&self) -> (&[Terrain], &[(String, PathBuf)]) {
+        (&self.frontier_terrains, &self.frontier_missing)
+    }
+
     /// The output directory.
     pub fn out(&self) -> &Path {
         &self.out
+    }
+
+    /// Input channels of the data (every dataset has the schema's torque columns).
+    fn input_dim(&self) -> usize {
+        self.terrains[0].data.torques.ncols()
     }
 
     /// Build every configured model, the grid corners and the first search candidates once, so a
@@ -125,17 +151,12 @@ impl Harness {
         }
         probe.extend(selection::search_candidates(&self.config).into_iter().take(3));
         for m in &probe {
-            self.kinds.build(&m.kind, &m.params, 1).map_err(|e| Error::Config {
+            self.kinds.build(&m.kind, &m.params, self.input_dim(), 1).map_err(|e| Error::Config {
                 file: self.file.clone(),
-                msg: format!("model `{}` (kind `{}`), params {{{}}}: {e}", m.name, m.kind, plan::canonical_params(&m.params)),
+                msg: format!("model `{}` (kind `{}`), params {{{}}}: {e}", m.name, m.kind, crate::results::canonical_params(&m.params)),
             })?;
         }
         Ok(())
-    }
-
-    /// Refuse a results file with rows from a different version of a terrain's dataset.
-    fn check_store(&self) -> Result<()> {
-        check_terrains(&self.out, &self.terrains)
     }
 
     /// The model kinds.
@@ -143,8 +164,8 @@ impl Harness {
         &self.kinds
     }
 
-    fn rows(&self) -> Result<Vec<results_store::ResultRow>> {
-        results_store::read(&self.out.join(RESULTS))
+    fn rows(&self) -> Result<Vec<store::ResultRow>> {
+        store::read(&self.out.join(RESULTS))
     }
 
     /// Copy the config text to `<out>/config.toml` (what `resbench report` reads).
@@ -160,7 +181,7 @@ impl Harness {
         runner::run(&trials, &self.kinds, &self.terrains, &self.out, "grid")
     }
 
-    /// Everything: selection, the final trials and the spike trace.
+    /// Everything: selection, the final trials, the spike trace and the frontier.
     pub fn reproduce(&self) -> Result<Summary> {
         self.save_config()?;
         let c = &self.config;
@@ -178,23 +199,51 @@ impl Harness {
         let trials = plan::final_trials(c, &self.terrains, &sum.selected)?;
         sum.final_ = runner::run(&trials, &self.kinds, &self.terrains, &self.out, "test")?;
 
-        if let Some(hook) = &self.spike_hook {
-            let fig = sum.selected.iter().find(|m| m.name == c.figure_model()).expect("validated figure model");
-            let t = &self.terrains[plan::terrain_index(&self.terrains, &c.scenarios.terrain)];
-            let sp = plan::split(c, t.data.len(), false)?;
-            if let Some(trace) = hook(fig, t, &sp, c.figures.seed)? {
-                trace.write(&self.out.join("traces").join(SPIKES))?;
-            }
-        }
-        sum.frontier = super::search::run(self, None)?;
+        let fig = sum.selected.iter().find(|m| m.name == c.figure_model()).expect("validated figure model");
+        self.write_spike_trace(fig)?;
+        sum.frontier = self.run_frontier(None)?;
         Ok(sum)
+    }
+
+    /// Figs. 6–7: if `fig` spikes, its recorded run on the fault terrain's clean test split at the
+    /// figure seed (encoding fitted on the training part, as in the trial), keeping the first
+    /// [`SPIKE_PATTERNS`] test patterns, written to `traces/spikes.csv`. Returns whether it spiked.
+    pub fn write_spike_trace(&self, fig: &ModelRun) -> Result<bool> {
+        let c = &self.config;
+        let t = &self.terrains[plan::terrain_index(&self.terrains, &c.scenarios.terrain)];
+        let sp = plan::split(c, t.data.len(), false)?;
+        let torques = t.data.torques.view();
+        let model = self.kinds.build(&fig.kind, &fig.params, torques.ncols(), c.figures.seed)?;
+        if !model.spiking() {
+            return Ok(false);
+        }
+        let inputs = model.encoding().fit_on(torques, sp.train.clone()).apply(torques);
+        let keep = sp.test.start..(sp.test.start + SPIKE_PATTERNS).min(sp.test.end);
+        match model.record_spikes(inputs.view(), keep)? {
+            Some(trace) => {
+                trace.write(&self.out.join("traces").join(SPIKES))?;
+                Ok(true)
+            }
+            None => Ok(false),
+        }
+    }
+
+    /// The frontier of the config: every search (or only `(model, budget)`), the references
+    /// (unless `only`), then the test runs. Datasets whose file is missing are skipped with a note.
+    pub fn run_frontier(&self, only: Option<(&str, usize)>) -> Result<FrontierRun> {
+        for (name, path) in &self.frontier_missing {
+            eprintln!("note: frontier dataset `{name}` ({}) not found: skipped", path.display());
+        }
+        let mut done = frontier::run(&self.config, &self.kinds, &self.frontier_terrains, &self.out, only)?;
+        done.skipped = self.frontier_missing.iter().map(|(n, _)| n.clone()).collect();
+        Ok(done)
     }
 }
 
 /// Refuse a results file in `out` with rows from a different version of one of `terrains`.
 pub fn check_terrains(out: &Path, terrains: &[Terrain]) -> Result<()> {
-    results_store::repair(&out.join(RESULTS))?;
-    let rows = results_store::read(&out.join(RESULTS))?;
+    store::repair(&out.join(RESULTS))?;
+    let rows = store::read(&out.join(RESULTS))?;
     for t in terrains {
         let mine = format!("|{}#{}|", t.name, t.fingerprint);
         let prefix = format!("|{}#", t.name);

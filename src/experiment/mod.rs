@@ -1,22 +1,18 @@
 //! Experiments: one trial (model × dataset × scenario × seed) with stage timings, and the
-//! harness built on it: config (TOML) → plan (ordered trials with stable keys) → runner (rayon,
-//! results appended to `results.csv`) with fair model selection (grid, search, ridge) on a
-//! validation tail.
+//! harness built on it: config → plan (ordered trials with stable keys) → runner (rayon, rows
+//! appended to `results.csv`), stage by stage: the selection's candidates
+//! (`crate::selection`, pure over the rows) are run here, then the selected models on test, the
+//! figure model's spike trace, and the frontier's pending rungs ([`frontier`]).
 
-pub mod config;
-pub mod frontier_config;
+pub mod frontier;
 pub mod harness;
-pub mod kinds;
 pub mod plan;
 pub mod regenerate;
 pub mod runner;
-pub mod search;
-pub mod search_space;
-pub mod selection;
-pub mod spike_trace;
 pub mod trial;
 
-pub use config::Config;
-pub use harness::{Harness, SpikeHook, Summary};
-pub use kinds::Kinds;
+pub use crate::config::Config;
+pub use crate::reservoir::Kinds;
+pub use frontier::FrontierRun;
+pub use harness::{Harness, Summary};
 pub use trial::{run_trial, TrialOutcome, TrialSpec};

@@ -8,14 +8,14 @@
 
 use std::path::Path;
 
+use crate::config::{Config, ModelRun};
 use crate::data::split::Split;
 use crate::data::Dataset;
 use crate::error::Result;
-use crate::reservoir::ParamMap;
+use crate::results::canonical_params;
+use crate::results::traces::trace_name;
 use crate::scenario::{Fault, Scenario};
 use crate::seed::mix64;
-
-use super::config::Config;
 
 /// Smallest number of samples a split part may have.
 pub const MIN_PART: usize = 10;
@@ -47,15 +47,6 @@ impl Terrain {
     }
 }
 
-/// A model configuration to run: name, kind, params and readout ridge.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelRun {
-    pub name: String,
-    pub kind: String,
-    pub params: ParamMap,
-    pub ridge: f64,
-}
-
 /// One planned trial.
 #[derive(Debug, Clone)]
 pub struct Trial {
@@ -82,33 +73,12 @@ pub struct Trial {
 impl Trial {
     /// Scenario name with the fault-aware suffix.
     pub fn scenario_name(&self) -> String {
-        let s = self.scenario.name();
-        if self.fault_aware && self.scenario != Scenario::Clean { format!("{s}_fatrain") } else { s }
+        self.scenario.run_name(self.fault_aware)
     }
 
     /// The faults on absolute sample indices.
     pub fn faults(&self) -> Result<Vec<Fault>> {
         self.scenario.faults(&self.split, self.fault_aware)
-    }
-}
-
-/// Canonical text of a parameter table: `key=value` sorted by key, joined by `;`; floats in
-/// shortest round-trip form, arrays as `[a b]`, strings bare. Never contains `,` or `"`.
-pub fn canonical_params(p: &ParamMap) -> String {
-    let mut keys: Vec<&String> = p.keys().collect();
-    keys.sort();
-    keys.iter().map(|k| format!("{k}={}", value_text(&p[k.as_str()]))).collect::<Vec<_>>().join(";")
-}
-
-fn value_text(v: &toml::Value) -> String {
-    match v {
-        toml::Value::Float(f) => format!("{f:?}"),
-        toml::Value::Integer(i) => i.to_string(),
-        toml::Value::Boolean(b) => b.to_string(),
-        toml::Value::String(s) => s.replace([',', '"', '|', ';', '\n'], "_"),
-        toml::Value::Array(a) => format!("[{}]", a.iter().map(value_text).collect::<Vec<_>>().join(" ")),
-        toml::Value::Table(t) => format!("{{{}}}", canonical_params(t)),
-        toml::Value::Datetime(d) => d.to_string(),
     }
 }
 
@@ -160,11 +130,6 @@ pub fn trial(
     tr
 }
 
-/// Trace file name of a figure trial.
-pub fn trace_name(model: &str, terrain: &str, scenario: &Scenario) -> String {
-    format!("{model}_{terrain}_{}.csv", scenario.name())
-}
-
 /// Validation trials of candidate configurations on the selection terrain (clean, no faults).
 pub fn selection_trials(config: &Config, terrains: &[Terrain], candidates: &[ModelRun]) -> Result<Vec<Trial>> {
     let ti = terrain_index(terrains, &config.protocol.select_terrain);
@@ -183,36 +148,13 @@ pub fn terrain_index(terrains: &[Terrain], name: &str) -> usize {
     terrains.iter().position(|t| t.name == name).expect("terrain names are validated against the config")
 }
 
-/// The fault scenarios of the config, in order.
-pub fn fault_scenarios(config: &Config) -> Vec<Scenario> {
-    use crate::data::channels::{Leg, JOINTS};
-    let s = &config.scenarios;
-    let mut out = vec![];
-    if s.leg_faults {
-        out.extend(Leg::ALL.iter().map(|l| Scenario::Leg(*l)));
-    }
-    for j in &s.joint_faults {
-        if let Some((l, k)) = j.split_once('_') {
-            if let (Some(l), Some(k)) = (Leg::parse(l), JOINTS.iter().position(|x| *x == k)) {
-                out.push(Scenario::Joint(l, k));
-            }
-        }
-    }
-    if let Some(w) = &s.window {
-        if let Some(l) = Leg::parse(&w.leg) {
-            out.push(Scenario::Window(l, w.start, w.end));
-        }
-    }
-    out
-}
-
 /// The test-set trials of the selected models: every terrain clean, then the fault scenarios on
 /// the fault terrain, each over every seed. The figure model at the figure seed writes traces of
 /// its clean runs and of the window scenario.
 pub fn final_trials(config: &Config, terrains: &[Terrain], models: &[ModelRun]) -> Result<Vec<Trial>> {
     let fig_model = config.figure_model();
     let fault_t = terrain_index(terrains, &config.scenarios.terrain);
-    let scen = fault_scenarios(config);
+    let scen = config.fault_scenarios();
     let mut out = vec![];
     for m in models {
         let traced = |seed: u64, terrain: &str, s: &Scenario, wanted: bool| {
@@ -235,15 +177,4 @@ pub fn final_trials(config: &Config, terrains: &[Terrain], models: &[ModelRun]) 
         }
     }
     Ok(out)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn canonical_params_are_sorted_and_comma_free() {
-        let p: ParamMap = toml::from_str("sr = 0.9\nunits = 100\nmode = \"a,b\"\nlist = [1, 2]\nsmall = 1e-6").unwrap();
-        assert_eq!(canonical_params(&p), "list=[1 2];mode=a_b;small=1e-6;sr=0.9;units=100");
-    }
 }

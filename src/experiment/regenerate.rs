@@ -9,7 +9,7 @@ use std::path::Path;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::de::DeserializeOwned;
 
-use super::config::Config;
+use crate::config::Config;
 use crate::data::csv::{sidecar_path, write_dataset};
 use crate::error::{Error, Result};
 use crate::sim::{generate, SimConfig};

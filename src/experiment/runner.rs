@@ -16,12 +16,13 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::experiment::kinds::Kinds;
-use crate::experiment::plan::{canonical_params, Terrain, Trial};
-use crate::experiment::trial::{run_trial, TrialSpec};
 use crate::readout::Ridge;
-use crate::report::results_store::{self, ResultRow, Timing, RESULTS, TIMINGS};
-use crate::report::traces::Trace;
+use crate::reservoir::Kinds;
+use crate::results::store::{self, ResultRow, Timing, RESULTS, TIMINGS};
+use crate::results::{canonical_params, Part, Trace};
+
+use super::plan::{Terrain, Trial};
+use super::trial::{run_trial, TrialSpec};
 
 /// Trials per chunk between two appends (fixed, so the flush pattern does not depend on the
 /// thread count; the file content never does).
@@ -47,8 +48,8 @@ struct Done {
 /// Run one trial and turn it into a results row (and a trace if asked for).
 pub fn execute(t: &Trial, kinds: &Kinds, terrains: &[Terrain]) -> Result<(ResultRow, Timing, Option<Trace>)> {
     let wrap = |e: Error| Error::Trial { key: t.key.clone(), source: Box::new(e) };
-    let model = kinds.build(&t.model.kind, &t.model.params, t.seed).map_err(wrap)?;
     let ds = &terrains[t.terrain].data;
+    let model = kinds.build(&t.model.kind, &t.model.params, ds.torques.ncols(), t.seed).map_err(wrap)?;
     let faults = t.faults().map_err(wrap)?;
     let spec = TrialSpec { dataset: ds, split: t.split.clone(), ridge: Ridge { ridge: t.model.ridge }, faults };
     let o = run_trial(model.as_ref(), &spec).map_err(wrap)?;
@@ -92,15 +93,14 @@ pub fn execute(t: &Trial, kinds: &Kinds, terrains: &[Terrain]) -> Result<(Result
             .map(|i| {
                 let s = &t.split;
                 if i < s.train.start + washout {
-                    "washout"
+                    Part::Washout
                 } else if s.train.contains(&i) {
-                    "train"
+                    Part::Train
                 } else if s.val.contains(&i) {
-                    "val"
+                    Part::Val
                 } else {
-                    "test"
+                    Part::Test
                 }
-                .to_string()
             })
             .collect();
         Trace { t_s: ds.t_s.to_vec(), part, faulty, target: o.target.clone(), pred: o.prediction.clone() }
@@ -110,13 +110,13 @@ pub fn execute(t: &Trial, kinds: &Kinds, terrains: &[Terrain]) -> Result<(Result
 
 /// Keys already in the results file.
 pub fn done_keys(out: &Path) -> Result<HashSet<String>> {
-    Ok(results_store::read(&out.join(RESULTS))?.into_iter().map(|r| r.key).collect())
+    Ok(store::read(&out.join(RESULTS))?.into_iter().map(|r| r.key).collect())
 }
 
 /// Run the trials not yet in `<out>/results.csv`, appending their rows in plan order.
 pub fn run(trials: &[Trial], kinds: &Kinds, terrains: &[Terrain], out: &Path, label: &str) -> Result<RunStats> {
-    results_store::repair(&out.join(RESULTS))?;
-    results_store::repair(&out.join(TIMINGS))?;
+    store::repair(&out.join(RESULTS))?;
+    store::repair(&out.join(TIMINGS))?;
     let done = done_keys(out)?;
     let mut seen = HashSet::new();
     let mut stats = RunStats::default();
@@ -168,8 +168,8 @@ pub fn run(trials: &[Trial], kinds: &Kinds, terrains: &[Terrain], out: &Path, la
                 }
             }
         }
-        results_store::append(&out.join(RESULTS), &rows)?;
-        results_store::append_timings(&out.join(TIMINGS), &timings)?;
+        store::append(&out.join(RESULTS), &rows)?;
+        store::append_timings(&out.join(TIMINGS), &timings)?;
         stats.ran += rows.len();
         if let Some(e) = failure {
             bar.abandon();

@@ -88,7 +88,7 @@ pub fn run_trial(model: &dyn Reservoir, spec: &TrialSpec) -> Result<TrialOutcome
     }
 
     let start = Instant::now();
-    let enc: FittedEncoding = model.encoding().fit(ds.torques.slice(s![split.train.clone(), ..]));
+    let enc: FittedEncoding = model.encoding().fit_on(ds.torques.view(), split.train.clone());
     let mut torques = ds.torques.clone();
     for f in &spec.faults {
         f.apply(torques.view_mut())?;

@@ -1,7 +1,6 @@
 //! Readouts: the trained part of every model. The readout knows nothing of the reservoir; it maps
 //! a state matrix to targets.
 
-pub mod blas;
 pub mod ridge;
 
 pub use ridge::{FittedRidge, Ridge};

@@ -56,7 +56,7 @@ fn with_bias(x: ArrayView2<f64>) -> Array2<f64> {
 impl Ridge {
     /// Validate the hyperparameters.
     pub fn validate(&self) -> Result<()> {
-        crate::reservoir::params::check::non_negative("ridge", self.ridge)
+        crate::validate::non_negative("ridge", self.ridge)
     }
 
     /// Fit on states (n × p) and targets (n × outputs).
@@ -72,7 +72,7 @@ impl Ridge {
         if x.iter().chain(y.iter()).any(|v| !v.is_finite()) {
             return Err(Error::numerical("ridge fit", "states or targets contain NaN or infinity"));
         }
-        super::blas::single_threaded();
+        crate::linalg::single_threaded();
         let xa = with_bias(x);
         let p = xa.ncols();
         let (weights, solver) = if self.ridge > 0.0 {

@@ -1,15 +1,28 @@
 //! What every table and figure reads: the config copy, the results rows, the timings and the
-//! selection recomputed from the rows (`experiment::selection`), all from `<out>` alone.
+//! selection recomputed from the rows (`crate::selection`), all from `<out>` alone; and the
+//! model kinds, so that each model describes itself (spiking, baseline, liquid neurons) instead
+//! of the report naming kinds.
 
 use std::path::{Path, PathBuf};
 
+use crate::config::{Config, ModelRun};
+use crate::data::channels::N_TORQUES;
 use crate::error::Result;
-use crate::experiment::config::Config;
-use crate::experiment::harness::CONFIG_COPY;
-use crate::experiment::plan::{canonical_params, ModelRun};
-use crate::experiment::selection::{self, ValIndex};
+use crate::reservoir::Kinds;
+use crate::results::store::{self, ResultRow, Timing, RESULTS, TIMINGS};
+use crate::results::{canonical_params, CONFIG_COPY};
+use crate::selection::stages::selected_so_far;
 
-use super::results_store::{self, ResultRow, Timing, RESULTS, TIMINGS};
+/// What a model says about itself, for tables and figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Traits {
+    /// A spiking model (Figs. 6–7, the frontier's "best spiking configuration").
+    pub spiking: bool,
+    /// A baseline without a reservoir.
+    pub baseline: bool,
+    /// Neurons a budget counts.
+    pub liquid_neurons: usize,
+}
 
 /// The report's inputs.
 pub struct Ctx {
@@ -19,24 +32,25 @@ pub struct Ctx {
     pub timings: Vec<Timing>,
     /// Selected configuration of each model whose selection trials are all present (config order).
     pub selected: Vec<ModelRun>,
+    /// The model kinds (the registry plus any added through the API).
+    pub kinds: Kinds,
 }
 
 impl Ctx {
     /// Load `<out>/config.toml`, `<out>/results.csv` and `<out>/timings.csv`.
-    pub fn load(out: &Path) -> Result<Ctx> {
+    pub fn load(out: &Path, kinds: &Kinds) -> Result<Ctx> {
         let config = Config::load(&out.join(CONFIG_COPY))?;
-        let rows = results_store::read(&out.join(RESULTS))?;
-        let timings = results_store::read_timings(&out.join(TIMINGS))?;
-        let idx = ValIndex::new(&config, &rows);
-        let selected = config
-            .models
-            .iter()
-            .filter_map(|m| {
-                let s = idx.best(&selection::structural_candidates(&config, &m.name)).ok()?;
-                idx.best(&selection::ridge_candidates(&config, &s)).ok()
-            })
-            .collect();
-        Ok(Ctx { out: out.to_path_buf(), config, rows, timings, selected })
+        let rows = store::read(&out.join(RESULTS))?;
+        let timings = store::read_timings(&out.join(TIMINGS))?;
+        let selected = selected_so_far(&config, &rows);
+        Ok(Ctx { out: out.to_path_buf(), config, rows, timings, selected, kinds: kinds.clone() })
+    }
+
+    /// What a model configuration says about itself (built once with seed 1 for the dataset
+    /// schema's torque channels); `None` if its kind is unknown here or it does not build.
+    pub fn traits(&self, m: &ModelRun) -> Option<Traits> {
+        let model = self.kinds.build(&m.kind, &m.params, N_TORQUES, 1).ok()?;
+        Some(Traits { spiking: model.spiking(), baseline: model.is_baseline(), liquid_neurons: model.liquid_neurons() })
     }
 
     /// The selected configuration of a model.

@@ -47,8 +47,8 @@ pub fn costs(ctx: &Ctx) -> Vec<Cost> {
         .filter_map(|m| {
             let rows = ctx.final_rows(&m.name, None, "clean");
             let r = rows.first()?;
-            let n = |r: &&crate::report::results_store::ResultRow| (r.n_train + r.n_val + r.n_test) as f64;
-            let per = |f: fn(&crate::report::results_store::ResultRow) -> u64| mean_sd(&rows.iter().map(|r| f(r) as f64 / n(r)).collect::<Vec<_>>()).0;
+            let n = |r: &&crate::results::ResultRow| (r.n_train + r.n_val + r.n_test) as f64;
+            let per = |f: fn(&crate::results::ResultRow) -> u64| mean_sd(&rows.iter().map(|r| f(r) as f64 / n(r)).collect::<Vec<_>>()).0;
             let t: Vec<f64> = rows.iter().filter_map(|r| times.get(r.key.as_str()).copied()).collect();
             Some(Cost {
                 model: m.name.clone(),

@@ -19,10 +19,11 @@
 use std::fmt::Write;
 use std::path::Path;
 
+use crate::config::ModelRun;
 use crate::error::Result;
-use crate::experiment::plan::canonical_params;
-use crate::experiment::plan::ModelRun;
-use crate::experiment::search::{self, Reference, RowIndex, Search};
+use crate::results::{canonical_params, Role};
+use crate::selection::frontier::{self as search, Reference, Search};
+use crate::selection::RowIndex;
 
 use super::context::Ctx;
 use super::csv_table::{write as write_csv, Col};
@@ -32,7 +33,9 @@ use super::stats::mean_sd;
 #[derive(Debug, Clone)]
 pub struct Point {
     pub dataset: String,
-    pub role: String,
+    pub role: Role,
+    /// The model spikes (it says so itself).
+    pub spiking: bool,
     /// Config model name (search) or reference name.
     pub model: String,
     pub kind: String,
@@ -60,17 +63,21 @@ pub struct Frontier {
     pub notes: Vec<String>,
 }
 
-fn point(idx: &RowIndex, m: &ModelRun, dataset: &str, role: &str, model: &str, budget: Option<usize>, val: f64, seeds: u64) -> Option<Point> {
+#[allow(clippy::too_many_arguments)]
+fn point(ctx: &Ctx, idx: &RowIndex, m: &ModelRun, dataset: &str, role: Role, model: &str, budget: Option<usize>, val: f64, seeds: u64) -> Option<Point> {
     let rows = idx.rows(m, dataset, false, seeds)?;
     let r0 = rows[0];
+    let traits = ctx.traits(m);
     let mse: Vec<f64> = rows.iter().map(|r| r.test.mean.mse).collect();
     let r: Vec<f64> = rows.iter().map(|r| r.test.mean.r).collect();
     Some(Point {
         dataset: dataset.into(),
-        role: role.into(),
+        role,
+        spiking: traits.is_some_and(|t| t.spiking),
         model: model.into(),
         kind: m.kind.clone(),
-        budget: budget.unwrap_or_else(|| liquid(m).unwrap_or(r0.neurons)),
+        // references: the neurons a budget counts (an LSM's liquid, without its encoders)
+        budget: budget.unwrap_or_else(|| traits.map_or(r0.neurons, |t| t.liquid_neurons)),
         run: m.clone(),
         neurons: r0.neurons as u64,
         state_dim: r0.state_dim as u64,
@@ -84,21 +91,11 @@ fn point(idx: &RowIndex, m: &ModelRun, dataset: &str, role: &str, model: &str, b
     })
 }
 
-/// Liquid neurons (n_exc + n_inh) of an LSM configuration: the budget the search holds fixed
-/// (the row's `neurons` also counts the 12 encoder neurons).
-fn liquid(m: &ModelRun) -> Option<usize> {
-    if m.kind != "lsm" {
-        return None;
-    }
-    let p: crate::reservoir::lsm::LsmParams = crate::reservoir::params::from_map("lsm", &m.params).ok()?;
-    Some(p.n_exc + p.n_inh)
-}
-
 /// Recompute the frontier from the context's config and rows.
 pub fn compute(ctx: &Ctx) -> Result<Frontier> {
     let Some(fr) = &ctx.config.frontier else { return Ok(Frontier::default()) };
     let idx = RowIndex::new(&ctx.rows);
-    let searches = search::trajectories(&ctx.config, &ctx.rows)?;
+    let searches = search::trajectories(&ctx.config, &ctx.kinds, &ctx.rows)?;
     let references = search::references(&ctx.config, &ctx.rows);
     let mut points = vec![];
     let mut notes = vec![];
@@ -106,12 +103,12 @@ pub fn compute(ctx: &Ctx) -> Result<Frontier> {
         let before = points.len();
         for s in searches.iter().filter(|s| s.dataset == d.name) {
             if let Some((w, v)) = &s.winner {
-                points.extend(point(&idx, w, &d.name, "search", &s.model, Some(s.budget), *v, fr.test_seeds));
+                points.extend(point(ctx, &idx, w, &d.name, Role::Search, &s.model, Some(s.budget), *v, fr.test_seeds));
             }
         }
         for r in references.iter().filter(|r| r.dataset == d.name) {
             if let Some((m, v)) = &r.chosen {
-                points.extend(point(&idx, m, &d.name, &r.role, &m.name, None, *v, fr.test_seeds));
+                points.extend(point(ctx, &idx, m, &d.name, r.role, &m.name, None, *v, fr.test_seeds));
             }
         }
         if points.len() == before {
@@ -133,7 +130,7 @@ pub fn write(ctx: &Ctx, out: &Path) -> Result<Frontier> {
         &out.join("frontier.csv"),
         vec![
             Col::Text("dataset", text(&|x| x.dataset.clone())),
-            Col::Text("role", text(&|x| x.role.clone())),
+            Col::Text("role", text(&|x| x.role.as_str().to_string())),
             Col::Text("model", text(&|x| x.model.clone())),
             Col::Text("kind", text(&|x| x.kind.clone())),
             Col::Int("budget", int(&|x| x.budget as u64)),
@@ -176,8 +173,25 @@ pub fn write(ctx: &Ctx, out: &Path) -> Result<Frontier> {
     Ok(f)
 }
 
-fn find<'a>(f: &'a Frontier, dataset: &str, role: &str, kind: &str, budget: Option<usize>) -> Option<&'a Point> {
+fn find<'a>(f: &'a Frontier, dataset: &str, role: Role, kind: &str, budget: Option<usize>) -> Option<&'a Point> {
     f.points.iter().find(|p| p.dataset == dataset && p.role == role && p.kind == kind && budget.is_none_or(|b| p.budget == b))
+}
+
+fn reference(f: &Frontier, dataset: &str, role: Role) -> Option<&Point> {
+    f.points.iter().find(|p| p.dataset == dataset && p.role == role)
+}
+
+/// The best spiking search winner at a budget: lowest validation MSE (the selection's rule; ties
+/// to the earlier point).
+fn best_spiking<'a>(f: &'a Frontier, dataset: &str, budget: usize) -> Option<&'a Point> {
+    let c: Vec<&Point> = f.points.iter().filter(|p| p.dataset == dataset && p.role == Role::Search && p.spiking && p.budget == budget).collect();
+    let order = crate::selection::ranking(&c.iter().map(|p| p.val_mse).collect::<Vec<_>>());
+    order.first().map(|&i| c[i])
+}
+
+/// A model kind as named in prose (`LSM`, `ESN`).
+fn shout(kind: &str) -> String {
+    kind.to_uppercase()
 }
 
 fn cell(p: Option<&Point>) -> String {
@@ -188,14 +202,21 @@ fn cell(p: Option<&Point>) -> String {
 pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
     let mut s = String::new();
     let Some(fr) = &ctx.config.frontier else { return s };
+    let kinds: Vec<String> = {
+        let mut k: Vec<String> = fr.models.iter().filter_map(|m| ctx.config.model(m)).map(|m| m.kind.clone()).collect();
+        k.dedup();
+        k
+    };
+    let budget_rules: Vec<&str> = kinds.iter().filter_map(|k| ctx.kinds.search_space(k)).map(|sp| sp.budget).collect();
+    let paper_kind = fr.paper.as_ref().map_or_else(|| "model".to_string(), |p| shout(&p.kind));
     let _ = writeln!(s, "## Beyond the paper: accuracy–efficiency frontier (`frontier.csv`, `fig_frontier.svg`)\n");
     let _ = writeln!(
         s,
         "Random search with successive halving per model and neuron budget ({} candidates per model, budget and dataset; {} rung(s), keep 1/{} per rung, seeds 1, {}, …; seed {}), \
          selection on the validation tail only, then the winner on test over {} seeds (mean ± std of the four-leg mean MSE, R in brackets). \
-         LSM: n_exc + n_inh = budget; ESN: units = budget. The paper's LSM and the baseline keep their configured parameters; only their ridge is chosen on validation. \
+         {}. The paper's {paper_kind} and the baseline keep their configured parameters; only their ridge is chosen on validation. \
          Every scored candidate: `frontier_search.csv`.\n",
-        fr.trials, fr.rungs, fr.eta, fr.rung_seeds(1), fr.seed, fr.test_seeds
+        fr.trials, fr.rungs, fr.eta, fr.rung_seeds(1), fr.seed, fr.test_seeds, budget_rules.join("; ")
     );
     for n in &f.notes {
         let _ = writeln!(s, "- Note: dataset {n}.");
@@ -208,13 +229,8 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
             continue;
         }
         let _ = writeln!(s, "### `{}` ({})\n", d.name, d.path.display());
-        let paper = find(f, &d.name, "paper", "lsm", None);
-        let base = f.points.iter().find(|p| p.dataset == d.name && p.role == "baseline");
-        let kinds: Vec<String> = {
-            let mut k: Vec<String> = fr.models.iter().filter_map(|m| ctx.config.model(m)).map(|m| m.kind.clone()).collect();
-            k.dedup();
-            k
-        };
+        let paper = reference(f, &d.name, Role::Paper);
+        let base = reference(f, &d.name, Role::Baseline);
         let _ = write!(s, "| budget |");
         for k in &kinds {
             let _ = write!(s, " {k} (best) test MSE |");
@@ -224,17 +240,17 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
         for &b in &fr.budgets {
             let _ = write!(s, "| {b} |");
             for k in &kinds {
-                let _ = write!(s, " {} |", cell(find(f, &d.name, "search", k, Some(b))));
+                let _ = write!(s, " {} |", cell(find(f, &d.name, Role::Search, k, Some(b))));
             }
             let _ = writeln!(s, " {} |", cell(base));
         }
         if let Some(p) = paper {
-            let _ = writeln!(s, "| paper LSM ({} liquid neurons) | {} |{}", p.budget, cell(Some(p)), " |".repeat(kinds.len()));
+            let _ = writeln!(s, "| paper {} ({} liquid neurons) | {} |{}", shout(&p.kind), p.budget, cell(Some(p)), " |".repeat(kinds.len()));
         }
         let _ = writeln!(s, "\nBest spiking configuration per budget (`{}`):\n", d.name);
         let _ = writeln!(s, "| budget | val MSE | test MSE | trainable | ops / sample | ridge | params |\n|---|---|---|---|---|---|---|");
         for &b in &fr.budgets {
-            if let Some(p) = find(f, &d.name, "search", "lsm", Some(b)) {
+            if let Some(p) = best_spiking(f, &d.name, b) {
                 let _ = writeln!(s, "| {b} | {:.5} | {:.5} | {} | {:.0} | {:.2e} | `{}` |", p.val_mse, p.test_mse.0, p.trainable, p.ops_per_sample, p.run.ridge, canonical_params(&p.run.params));
             }
         }
@@ -244,24 +260,26 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
     s
 }
 
+/// Test MSE ratios of the best spiking configuration against every non-spiking search winner,
+/// the baseline and the paper's configuration, per budget.
 fn verdict(f: &Frontier, dataset: &str, budgets: &[usize], paper: Option<&Point>, base: Option<&Point>) -> String {
     let mut v = vec![];
     for &b in budgets {
-        let Some(l) = find(f, dataset, "search", "lsm", Some(b)) else { continue };
+        let Some(l) = best_spiking(f, dataset, b) else { continue };
         let mut parts = vec![];
-        if let Some(e) = find(f, dataset, "search", "esn", Some(b)) {
-            parts.push(format!("{:.1}× the ESN's MSE", l.test_mse.0 / e.test_mse.0));
+        for e in f.points.iter().filter(|p| p.dataset == dataset && p.role == Role::Search && !p.spiking && p.budget == b) {
+            parts.push(format!("{:.1}× the {}'s MSE", l.test_mse.0 / e.test_mse.0, shout(&e.kind)));
         }
         if let Some(t) = base {
             parts.push(format!("{:.2}× `{}`'s", l.test_mse.0 / t.test_mse.0, t.model));
         }
         if let Some(p) = paper {
-            parts.push(format!("{:.2}× the paper LSM's", l.test_mse.0 / p.test_mse.0));
+            parts.push(format!("{:.2}× the paper {}'s", l.test_mse.0 / p.test_mse.0, shout(&p.kind)));
         }
-        v.push(format!("at {b} neurons the best LSM has {}", parts.join(", ")));
+        v.push(format!("at {b} neurons the best spiking configuration has {}", parts.join(", ")));
     }
     if v.is_empty() {
-        return "No LSM search finished on this dataset.".into();
+        return "No spiking search finished on this dataset.".into();
     }
-    format!("Test MSE ratios (below 1 = the LSM is better): {}.", v.join("; "))
+    format!("Test MSE ratios (below 1 = the spiking configuration is better): {}.", v.join("; "))
 }

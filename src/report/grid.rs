@@ -10,7 +10,8 @@
 use std::path::Path;
 
 use crate::error::Result;
-use crate::experiment::selection::{grid_cells, ValIndex};
+use crate::selection::stages::{grid_cells, score};
+use crate::selection::RowIndex;
 
 use super::context::Ctx;
 use super::csv_table::{write as write_csv, Col};
@@ -27,10 +28,10 @@ pub struct GridCell {
 
 /// The cells with results.
 pub fn cells(ctx: &Ctx) -> Vec<GridCell> {
-    let idx = ValIndex::new(&ctx.config, &ctx.rows);
+    let idx = RowIndex::new(&ctx.rows);
     grid_cells(&ctx.config)
         .into_iter()
-        .filter_map(|(x, y, m)| idx.score(&m).map(|s| GridCell { x, y, seeds: s.n, mse: (s.mean, s.sd), silent: s.silent }))
+        .filter_map(|(x, y, m)| score(&ctx.config, &idx, &m).map(|s| GridCell { x, y, seeds: s.n, mse: (s.mean, s.sd), silent: s.silent }))
         .collect()
 }
 

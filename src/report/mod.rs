@@ -1,5 +1,6 @@
-//! Rendering, from `reports/` files alone: the results store, the CSV tables (one file each),
-//! the SVG figures (one file each), and REPORT.md.
+//! Rendering, from `reports/` files alone (`crate::results` formats, the selection recomputed by
+//! `crate::selection`): the CSV tables (one file each), the SVG figures (one file each), and
+//! REPORT.md. Nothing here names a model kind: models describe themselves ([`context::Traits`]).
 
 pub mod console;
 pub mod context;
@@ -10,26 +11,32 @@ pub mod frontier;
 pub mod grid;
 pub mod plot;
 pub mod report_md;
-pub mod results_store;
-pub mod spikes;
 pub mod stats;
 pub mod table1;
 pub mod table2;
-pub mod traces;
 
 use std::path::{Path, PathBuf};
 
+use crate::data::channels::Leg;
 use crate::error::Result;
-use crate::experiment::plan::fault_scenarios;
+use crate::reservoir::Kinds;
+use crate::results::spikes::SpikeTrace;
+use crate::results::traces::SPIKES;
 use crate::scenario::Scenario;
 
 /// Table files written by [`write_all`].
 pub const TABLES: [&str; 4] = ["table1.csv", "table2.csv", "grid.csv", "efficiency.csv"];
 
 /// Redraw every table, figure and REPORT.md in `out` from `out/config.toml`, `out/results.csv`,
-/// `out/timings.csv` and `out/traces/`. Returns the path of REPORT.md.
+/// `out/timings.csv` and `out/traces/`, for the registered model kinds. Returns the path of
+/// REPORT.md.
 pub fn write_all(out: &Path) -> Result<PathBuf> {
-    let ctx = context::Ctx::load(out)?;
+    write_all_with(out, &Kinds::registry())
+}
+
+/// As [`write_all`], with kinds added through the API (`Kinds::add`) known to the report.
+pub fn write_all_with(out: &Path, kinds: &Kinds) -> Result<PathBuf> {
+    let ctx = context::Ctx::load(out, kinds)?;
     let t1 = table1::write(&ctx, &out.join("table1.csv"))?;
     let t2 = table2::write(&ctx, &out.join("table2.csv"))?;
     let g = grid::write(&ctx, &out.join("grid.csv"))?;
@@ -48,8 +55,8 @@ fn write_figures(ctx: &context::Ctx, t2: &[table2::FaultCell], g: &[grid::GridCe
     let c = &ctx.config;
     let (gm, xp, yp) = c.grid.as_ref().map(|g| (g.model.as_str(), g.x.param.as_str(), g.y.param.as_str())).unwrap_or(("", "x", "y"));
     figures::fig4::draw(g, gm, xp, yp, &out.join("fig4_grid.svg"))?;
-    let spikes_path = out.join("traces").join(crate::experiment::harness::SPIKES);
-    let spikes = if spikes_path.exists() { Some(spikes::SpikeTrace::read(&spikes_path)?) } else { None };
+    let spikes_path = out.join("traces").join(SPIKES);
+    let spikes = if spikes_path.exists() { Some(SpikeTrace::read(&spikes_path)?) } else { None };
     figures::fig6::draw(spikes.as_ref(), &out.join("fig6_rates.svg"))?;
     figures::fig7::draw(spikes.as_ref(), &out.join("fig7_state.svg"))?;
     let fig = c.figure_model();
@@ -57,13 +64,10 @@ fn write_figures(ctx: &context::Ctx, t2: &[table2::FaultCell], g: &[grid::GridCe
     figures::fig8::draw(out, fig, ft, &out.join("fig8_flat.svg"))?;
     let slopes: Vec<String> = ctx.terrains().into_iter().filter(|t| t != ft).collect();
     figures::fig9::draw(out, fig, &slopes, &out.join("fig9_slopes.svg"))?;
-    let leg = c.scenarios.window.as_ref().map(|w| w.leg.to_uppercase()).unwrap_or_else(|| "FR".into());
-    let mut sc = format!("leg_{leg}");
-    if c.scenarios.fault_aware_training {
-        sc.push_str("_fatrain");
-    }
+    let leg = c.scenarios.window.as_ref().and_then(|w| Leg::parse(&w.leg)).unwrap_or(Leg::FR);
+    let sc = c.fault_run_name(&Scenario::Leg(leg));
     figures::fig10::draw(t2, fig, &sc, &out.join("fig10_fault.svg"))?;
-    let window = fault_scenarios(c).into_iter().find(|s| matches!(s, Scenario::Window(..)));
+    let window = c.window_scenario();
     figures::fig11::draw(out, fig, ft, window.as_ref(), &out.join("fig11_fault_window.svg"))?;
     Ok(())
 }

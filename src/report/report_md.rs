@@ -58,9 +58,9 @@ pub fn render(ctx: &Ctx, t1: &[Cell], t2: &[FaultCell], grid: &[GridCell], eff: 
     );
     let _ = writeln!(s, "## Selected models\n\n| model | kind | params | ridge |\n|---|---|---|---|");
     for m in &ctx.selected {
-        let _ = writeln!(s, "| {} | {} | `{}` | {:e} |", m.name, m.kind, crate::experiment::plan::canonical_params(&m.params), m.ridge);
+        let _ = writeln!(s, "| {} | {} | `{}` | {:e} |", m.name, m.kind, crate::results::canonical_params(&m.params), m.ridge);
     }
-    let grid_n = crate::experiment::selection::grid_cells(c).len();
+    let grid_n = crate::selection::stages::grid_cells(c).len();
     let search_n = c.search.as_ref().map(|s| s.trials).unwrap_or(0);
     let _ = writeln!(s, "\nSelection budgets: grid {grid_n} cells ({}), search {search_n} configurations ({}), × {} seed(s) each, then {} ridge values per model.\n",
         c.grid.as_ref().map(|g| g.model.as_str()).unwrap_or("none"), c.search.as_ref().map(|s| s.model.as_str()).unwrap_or("none"), p.selection_seeds, p.ridges.len());
@@ -149,7 +149,12 @@ pub fn summary(ctx: &Ctx, t1: &[Cell]) -> String {
     if comparisons > 0 {
         let _ = write!(out, "\n\nOverall `{fig}` is clearly better (by more than one combined std and 1 %) in {wins} of {comparisons} model×terrain comparisons on clean test data. ");
     }
-    let baselines: Vec<&str> = ["identity", "tdl"].into_iter().filter(|b| ctx.selected.iter().any(|m| m.kind == *b)).collect();
+    let baselines: Vec<&str> = ctx
+        .kinds
+        .names()
+        .into_iter()
+        .filter(|k| ctx.selected.iter().any(|m| m.kind == *k && ctx.traits(m).is_some_and(|t| t.baseline)))
+        .collect();
     if !baselines.is_empty() {
         let _ = write!(out, "The non-reservoir baselines ({}) show how much of the accuracy needs no reservoir at all; a reservoir that does not beat them adds cost without benefit. ", baselines.join(", "));
     }

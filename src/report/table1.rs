@@ -14,7 +14,7 @@ use crate::metrics::{LegMetrics, Metrics};
 
 use super::context::Ctx;
 use super::csv_table::{write as write_csv, Col};
-use super::results_store::ResultRow;
+use crate::results::{Part, ResultRow};
 use super::stats::mean_sd;
 
 /// One aggregated cell group.
@@ -40,7 +40,7 @@ fn leg_of(m: &Metrics, l: usize) -> &LegMetrics {
 }
 
 /// Aggregate a part of a set of rows into 5 cells (4 legs and mean).
-pub fn aggregate(rows: &[&ResultRow], part: &str, model: &str, terrain: &str, label: &str) -> Vec<Cell> {
+pub fn aggregate(rows: &[&ResultRow], part: Part, model: &str, terrain: &str, label: &str) -> Vec<Cell> {
     let ms: Vec<&Metrics> = rows.iter().filter_map(|r| r.part(part)).collect();
     (0..5)
         .map(|l| {
@@ -68,8 +68,8 @@ pub fn cells(ctx: &Ctx) -> Vec<Cell> {
             if rows.is_empty() {
                 continue;
             }
-            out.extend(aggregate(&rows, "train", &m.name, &t, "learning"));
-            out.extend(aggregate(&rows, "test", &m.name, &t, "test"));
+            out.extend(aggregate(&rows, Part::Train, &m.name, &t, "learning"));
+            out.extend(aggregate(&rows, Part::Test, &m.name, &t, "test"));
         }
     }
     out

@@ -11,7 +11,7 @@
 use std::path::Path;
 
 use crate::error::Result;
-use crate::experiment::plan::fault_scenarios;
+use crate::results::Part;
 
 use super::context::Ctx;
 use super::csv_table::{write as write_csv, Col};
@@ -30,19 +30,16 @@ pub fn cells(ctx: &Ctx) -> Vec<FaultCell> {
     let mut out = vec![];
     for m in &ctx.selected {
         let clean = ctx.final_rows(&m.name, Some(&t), "clean");
-        for (part, label) in [("train", "train"), ("test", "test")] {
+        for (part, label) in [(Part::Train, "train"), (Part::Test, "test")] {
             if !clean.is_empty() {
                 out.extend(aggregate(&clean, part, &m.name, &t, label).into_iter().map(|cell| FaultCell { scenario: "clean".into(), cell }));
             }
         }
-        for s in fault_scenarios(&ctx.config) {
-            let mut name = s.name();
-            if ctx.config.scenarios.fault_aware_training {
-                name.push_str("_fatrain");
-            }
+        for s in ctx.config.fault_scenarios() {
+            let name = ctx.config.fault_run_name(&s);
             let rows = ctx.final_rows(&m.name, Some(&t), &name);
             if !rows.is_empty() {
-                out.extend(aggregate(&rows, "test", &m.name, &t, "fault").into_iter().map(|cell| FaultCell { scenario: name.clone(), cell }));
+                out.extend(aggregate(&rows, Part::Test, &m.name, &t, "fault").into_iter().map(|cell| FaultCell { scenario: name.clone(), cell }));
             }
         }
     }

@@ -4,7 +4,6 @@
 use ndarray::ArrayView2;
 
 use super::{check_inputs, params, ModelSpec, Ops, ParamMap, Reservoir, Run};
-use crate::data::channels::N_TORQUES;
 use crate::data::encoding::Encoding;
 use crate::error::Result;
 
@@ -26,9 +25,9 @@ impl Identity {
     }
 }
 
-fn build(p: &ParamMap, _seed: u64) -> Result<Box<dyn Reservoir>> {
+fn build(p: &ParamMap, input_dim: usize, _seed: u64) -> Result<Box<dyn Reservoir>> {
     let _: IdentityParams = params::from_map("identity", p)?;
-    Ok(Box::new(Identity::new(N_TORQUES)))
+    Ok(Box::new(Identity::new(input_dim)))
 }
 
 /// Registry entry.
@@ -36,6 +35,7 @@ pub const SPEC: ModelSpec = ModelSpec {
     name: "identity",
     about: "memory-less baseline: ridge on the current 12 torques (scaled to [-1, 1])",
     build,
+    search: None,
 };
 
 impl Reservoir for Identity {
@@ -56,6 +56,9 @@ impl Reservoir for Identity {
     }
     fn encoding(&self) -> Encoding {
         Encoding::UNIT
+    }
+    fn is_baseline(&self) -> bool {
+        true
     }
     fn run(&self, inputs: ArrayView2<f64>) -> Result<Run> {
         check_inputs(self, inputs)?;

@@ -6,23 +6,37 @@
 //! every variant: validated hyperparameters (`XParams`), the built model (immutable, `Sync`),
 //! and the dynamic state (created inside `run`).
 //!
+//! Models describe themselves, so that nothing above this layer names a kind: the trait says
+//! whether a model spikes (and records its spikes for the figures), whether it is a baseline
+//! without a reservoir, and how many liquid neurons a neuron budget counts; the [`ModelSpec`]
+//! says how to build it for a given input dimension and, if it can be searched, its frontier
+//! search space ([`space`]).
+//!
 //! Adding a variant: one file here with `XParams` (serde, `deny_unknown_fields`, defaults,
 //! `validate`) and a type implementing [`Reservoir`], plus one line in [`registry::REGISTRY`].
 
 pub mod esn;
 pub mod identity;
+pub mod kinds;
 pub mod lsm;
 pub mod params;
 pub mod registry;
+pub mod space;
+pub mod spikes;
 pub mod tdl;
+
+use std::ops::Range;
 
 use ndarray::{Array2, ArrayView2};
 
 use crate::data::encoding::Encoding;
 use crate::error::Result;
 
+pub use kinds::Kinds;
 pub use params::ParamMap;
-pub use registry::{build, find, ModelSpec, REGISTRY};
+pub use registry::{build, build_for, find, ModelSpec, REGISTRY};
+pub use space::SearchSpace;
+pub use spikes::SpikeTrace;
 
 /// Work done by one run, for the efficiency table.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -73,6 +87,26 @@ pub trait Reservoir: Send + Sync {
     /// Map an encoded input sequence (n × input_dim) to states (n × state_dim), starting from a
     /// fresh internal state: same inputs and seed → same states, bit for bit.
     fn run(&self, inputs: ArrayView2<f64>) -> Result<Run>;
+    /// A baseline without a reservoir (its state is a fixed function of the inputs): the report
+    /// names the baselines apart. Default: false.
+    fn is_baseline(&self) -> bool {
+        false
+    }
+    /// Neurons a neuron budget counts (the liquid, without input encoders). Default: `neurons()`.
+    fn liquid_neurons(&self) -> usize {
+        self.neurons()
+    }
+    /// True for spiking models, which return a trace from [`Reservoir::record_spikes`]. Default: false.
+    fn spiking(&self) -> bool {
+        false
+    }
+    /// Run over `inputs` as [`Reservoir::run`] does, recording the liquid's spikes around the
+    /// readouts of the samples in `keep` (every spike that enters one of their states) and those
+    /// readout times. `None` for models that do not spike (the default).
+    fn record_spikes(&self, inputs: ArrayView2<f64>, keep: Range<usize>) -> Result<Option<SpikeTrace>> {
+        let _ = (inputs, keep);
+        Ok(None)
+    }
 }
 
 /// Check an input matrix against a reservoir's input dimension.

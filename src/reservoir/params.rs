@@ -50,47 +50,6 @@ pub fn from_map<T: DeserializeOwned>(model: &str, map: &ParamMap) -> Result<T> {
     })
 }
 
-/// Range checks used by every `XParams::validate` (linfa's param guard style).
-pub mod check {
-    use crate::error::{Error, Result};
-
-    /// `lo ≤ v ≤ hi`.
-    pub fn in_range(name: &str, v: f64, lo: f64, hi: f64) -> Result<()> {
-        if v.is_finite() && v >= lo && v <= hi {
-            Ok(())
-        } else {
-            Err(Error::param(name, v, &format!("a number in [{lo}, {hi}]")))
-        }
-    }
-
-    /// `v > 0` and finite.
-    pub fn positive(name: &str, v: f64) -> Result<()> {
-        if v.is_finite() && v > 0.0 {
-            Ok(())
-        } else {
-            Err(Error::param(name, v, "a finite number > 0"))
-        }
-    }
-
-    /// `v ≥ 0` and finite.
-    pub fn non_negative(name: &str, v: f64) -> Result<()> {
-        if v.is_finite() && v >= 0.0 {
-            Ok(())
-        } else {
-            Err(Error::param(name, v, "a finite number ≥ 0"))
-        }
-    }
-
-    /// `lo ≤ v ≤ hi` for counts.
-    pub fn count(name: &str, v: usize, lo: usize, hi: usize) -> Result<()> {
-        if v >= lo && v <= hi {
-            Ok(())
-        } else {
-            Err(Error::param(name, v, &format!("an integer in [{lo}, {hi}]")))
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,16 +1,23 @@
-//! The registry: every reservoir variant by name. Adding a variant is one line here.
+//! The registry: every reservoir variant by name, and what each says about itself before anything
+//! is built. Adding a variant is one line here.
 
+use super::space::SearchSpace;
 use super::{ParamMap, Reservoir};
+use crate::data::channels::N_TORQUES;
 use crate::error::{Error, Result};
 
-/// How to build one registered variant.
+/// How to build one variant, and its frontier search space.
+#[derive(Clone, Copy)]
 pub struct ModelSpec {
     /// The name used on the command line and in configs (`kind = "esn"`).
     pub name: &'static str,
     /// One line for `resbench list`.
     pub about: &'static str,
-    /// Build from user parameters and a master seed (validates the parameters first).
-    pub build: fn(&ParamMap, u64) -> Result<Box<dyn Reservoir>>,
+    /// Build from user parameters, the number of input channels and a master seed (validates the
+    /// parameters first).
+    pub build: fn(&ParamMap, usize, u64) -> Result<Box<dyn Reservoir>>,
+    /// The frontier search space, if the kind can be searched under a neuron budget.
+    pub search: Option<SearchSpace>,
 }
 
 /// Every registered variant.
@@ -29,7 +36,12 @@ pub fn find(name: &str) -> Result<&'static ModelSpec> {
     })
 }
 
-/// Build a registered model by name.
+/// Build a registered model by name for `input_dim` channels.
+pub fn build_for(name: &str, params: &ParamMap, input_dim: usize, seed: u64) -> Result<Box<dyn Reservoir>> {
+    (find(name)?.build)(params, input_dim, seed)
+}
+
+/// Build a registered model by name for the GRF task's 12 torque channels (the dataset schema).
 pub fn build(name: &str, params: &ParamMap, seed: u64) -> Result<Box<dyn Reservoir>> {
-    (find(name)?.build)(params, seed)
+    build_for(name, params, N_TORQUES, seed)
 }

@@ -14,7 +14,6 @@
 use ndarray::{s, Array2, ArrayView2};
 
 use super::{check_inputs, params, ModelSpec, Ops, ParamMap, Reservoir, Run};
-use crate::data::channels::N_TORQUES;
 use crate::data::encoding::Encoding;
 use crate::error::Result;
 
@@ -39,7 +38,7 @@ impl Default for TdlParams {
 impl TdlParams {
     /// Range check; the error names `lags`.
     pub fn validate(&self) -> Result<()> {
-        params::check::count("lags", self.lags, 0, MAX_LAGS)
+        crate::validate::count("lags", self.lags, 0, MAX_LAGS)
     }
 }
 
@@ -58,9 +57,9 @@ impl Tdl {
     }
 }
 
-fn build(p: &ParamMap, _seed: u64) -> Result<Box<dyn Reservoir>> {
+fn build(p: &ParamMap, input_dim: usize, _seed: u64) -> Result<Box<dyn Reservoir>> {
     let p: TdlParams = params::from_map("tdl", p)?;
-    Ok(Box::new(Tdl::new(&p, N_TORQUES)?))
+    Ok(Box::new(Tdl::new(&p, input_dim)?))
 }
 
 /// Registry entry.
@@ -68,6 +67,7 @@ pub const SPEC: ModelSpec = ModelSpec {
     name: "tdl",
     about: "linear-memory baseline: ridge on the current and `lags` (5) previous torques",
     build,
+    search: None,
 };
 
 impl Reservoir for Tdl {
@@ -91,6 +91,9 @@ impl Reservoir for Tdl {
     }
     fn washout(&self) -> usize {
         self.lags
+    }
+    fn is_baseline(&self) -> bool {
+        true
     }
     fn run(&self, inputs: ArrayView2<f64>) -> Result<Run> {
         check_inputs(self, inputs)?;

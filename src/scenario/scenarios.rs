@@ -42,6 +42,14 @@ impl Scenario {
         }
     }
 
+    /// The name of a run of this scenario, as in keys, results rows and tables: [`Scenario::name`],
+    /// with `_fatrain` appended for a fault scenario under fault-aware training (the one place
+    /// the suffix is built).
+    pub fn run_name(&self, fault_aware: bool) -> String {
+        let s = self.name();
+        if fault_aware && *self != Scenario::Clean { format!("{s}_fatrain") } else { s }
+    }
+
     /// Parse a name made by [`Scenario::name`].
     pub fn parse(s: &str) -> Option<Scenario> {
         let parts: Vec<&str> = s.split('_').collect();
@@ -111,5 +119,8 @@ mod tests {
         assert_eq!(f, vec![Fault::leg(Leg::HL, 4000..5000), Fault::leg(Leg::HL, 2000..4000)]);
         assert!(Scenario::Clean.faults(&split, true).unwrap().is_empty());
         assert!(Scenario::Window(Leg::FR, 200, 1200).faults(&split, false).is_err());
+        assert_eq!(Scenario::Leg(Leg::FR).run_name(true), "leg_FR_fatrain");
+        assert_eq!(Scenario::Leg(Leg::FR).run_name(false), "leg_FR");
+        assert_eq!(Scenario::Clean.run_name(true), "clean", "a clean run has no fault to train on");
     }
 }

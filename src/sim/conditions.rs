@@ -20,7 +20,7 @@ use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
-use crate::reservoir::params::check;
+use crate::validate;
 use crate::seed::{rng_sub, Purpose};
 
 /// Sub-stream of `Purpose::Sim` used for the frequency/speed schedule (the torque noise uses
@@ -54,13 +54,13 @@ impl Default for Conditions {
 impl Conditions {
     /// Check every setting; the error names it and its range.
     pub fn validate(&self) -> Result<()> {
-        check::in_range("torque_noise_pct", self.torque_noise_pct, 0.0, 100.0)?;
-        check::in_range("freq_change", self.freq_change, 0.0, 0.5)?;
-        check::in_range("speed_change", self.speed_change, 0.0, 0.9)?;
-        check::in_range("change_interval_s", self.change_interval_s, 1.0, 1e4)?;
-        check::in_range("payload_kg", self.payload_kg, 0.0, 2.0)?;
+        validate::in_range("torque_noise_pct", self.torque_noise_pct, 0.0, 100.0)?;
+        validate::in_range("freq_change", self.freq_change, 0.0, 0.5)?;
+        validate::in_range("speed_change", self.speed_change, 0.0, 0.9)?;
+        validate::in_range("change_interval_s", self.change_interval_s, 1.0, 1e4)?;
+        validate::in_range("payload_kg", self.payload_kg, 0.0, 2.0)?;
         if let Some(mu) = self.ground_friction {
-            check::in_range("ground_friction", mu, 0.05, 10.0)?;
+            validate::in_range("ground_friction", mu, 0.05, 10.0)?;
         }
         Ok(())
     }

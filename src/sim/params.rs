@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::reservoir::params::check;
+use crate::validate;
 
 /// The robot, servo, gait and integrator parameters (rapier's `IntegrationParameters` style).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -211,10 +211,10 @@ impl SimParams {
             ("speed_trim_tau_s", self.speed_trim_tau_s),
             ("gravity_m_s2", self.gravity_m_s2),
         ] {
-            check::positive(name, v)?;
+            validate::positive(name, v)?;
         }
         for (name, v) in self.trunk_size_m.iter().enumerate() {
-            check::positive(&format!("trunk_size_m[{name}]"), *v)?;
+            validate::positive(&format!("trunk_size_m[{name}]"), *v)?;
         }
         for (name, v) in [
             ("servo_damping_nms_per_rad", self.servo_damping_nms_per_rad),
@@ -227,16 +227,16 @@ impl SimParams {
             ("heading_trim_gain", self.heading_trim_gain),
             ("heading_trim_max", self.heading_trim_max),
         ] {
-            check::non_negative(name, v)?;
+            validate::non_negative(name, v)?;
         }
-        check::in_range("foot_friction", self.foot_friction, 0.0, 10.0)?;
-        check::in_range("ground_friction", self.ground_friction, 0.0, 10.0)?;
-        check::in_range("nominal_femur_angle_rad", self.nominal_femur_angle_rad, -1.2, 1.2)?;
-        check::in_range("hip1_command_rad", self.hip1_command_rad, -0.5, 0.5)?;
-        check::in_range("pitch_compensation", self.pitch_compensation, 0.0, 2.0)?;
-        check::in_range("duty_factor", self.duty_factor, 0.5, 0.9)?;
-        check::in_range("swing_height_m", self.swing_height_m, 0.0, 0.05)?;
-        check::in_range("target_speed_m_s", self.target_speed_m_s, 0.0, 0.3)?;
+        validate::in_range("foot_friction", self.foot_friction, 0.0, 10.0)?;
+        validate::in_range("ground_friction", self.ground_friction, 0.0, 10.0)?;
+        validate::in_range("nominal_femur_angle_rad", self.nominal_femur_angle_rad, -1.2, 1.2)?;
+        validate::in_range("hip1_command_rad", self.hip1_command_rad, -0.5, 0.5)?;
+        validate::in_range("pitch_compensation", self.pitch_compensation, 0.0, 2.0)?;
+        validate::in_range("duty_factor", self.duty_factor, 0.5, 0.9)?;
+        validate::in_range("swing_height_m", self.swing_height_m, 0.0, 0.05)?;
+        validate::in_range("target_speed_m_s", self.target_speed_m_s, 0.0, 0.3)?;
         if self.link_radius_m > self.foot_radius_m {
             return Err(Error::param("link_radius_m", self.link_radius_m, "a radius ≤ foot_radius_m (only feet may reach the ground)"));
         }
@@ -247,14 +247,14 @@ impl SimParams {
         if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi <= 3.0) {
             return Err(Error::param("stride_scale_range", format!("[{lo}, {hi}]"), "[lo, hi] with 0 ≤ lo ≤ hi ≤ 3"));
         }
-        check::in_range("dt_s", self.dt_s, 1e-5, 0.002)?;
+        validate::in_range("dt_s", self.dt_s, 1e-5, 0.002)?;
         if self.substeps == 0 || self.substeps > 64 {
             return Err(Error::param("substeps", self.substeps, "an integer in [1, 64]"));
         }
         if self.pgs_iterations == 0 || self.pgs_iterations > 16 {
             return Err(Error::param("pgs_iterations", self.pgs_iterations, "an integer in [1, 16]"));
         }
-        check::in_range("sample_period_s", self.sample_period_s, self.dt_s, 10.0)?;
+        validate::in_range("sample_period_s", self.sample_period_s, self.dt_s, 10.0)?;
         let ratio = self.sample_period_s / self.dt_s;
         if (ratio - ratio.round()).abs() > 1e-6 {
             return Err(Error::param("sample_period_s", self.sample_period_s, "a whole multiple of dt_s"));
@@ -267,7 +267,7 @@ impl SimParams {
                 "a frequency whose period is not a whole multiple of sample_period_s (so successive cycles are sampled at different phases)",
             ));
         }
-        check::in_range("warmup_s", self.warmup_s, 2.0f64.max(self.stand_s + self.ramp_s), 1e4)?;
+        validate::in_range("warmup_s", self.warmup_s, 2.0f64.max(self.stand_s + self.ramp_s), 1e4)?;
         Ok(())
     }
 }

@@ -70,14 +70,14 @@ impl Default for IzhParams {
 impl IzhParams {
     /// Range checks; errors name the field.
     pub fn validate(&self) -> Result<()> {
-        use crate::reservoir::params::check;
-        check::in_range("izhikevich.a", self.a, 1e-9, 1.0)?;
-        check::in_range("izhikevich.b", self.b, -10.0, 10.0)?;
-        check::in_range("izhikevich.c", self.c, -200.0, 29.999)?;
-        check::in_range("izhikevich.d", self.d, -100.0, 100.0)?;
-        check::in_range("izhikevich.v_th", self.v_th, -100.0, 100.0)?;
-        check::in_range("izhikevich.i_e", self.i_e, -1e4, 1e4)?;
-        check::in_range("izhikevich.v_init", self.v_init, -200.0, 29.999)?;
+        use crate::validate;
+        validate::in_range("izhikevich.a", self.a, 1e-9, 1.0)?;
+        validate::in_range("izhikevich.b", self.b, -10.0, 10.0)?;
+        validate::in_range("izhikevich.c", self.c, -200.0, 29.999)?;
+        validate::in_range("izhikevich.d", self.d, -100.0, 100.0)?;
+        validate::in_range("izhikevich.v_th", self.v_th, -100.0, 100.0)?;
+        validate::in_range("izhikevich.i_e", self.i_e, -1e4, 1e4)?;
+        validate::in_range("izhikevich.v_init", self.v_init, -200.0, 29.999)?;
         if self.v_min.is_nan() || self.v_min >= self.v_th {
             return Err(Error::param("izhikevich.v_min", self.v_min, "a number < v_th (default −DBL_MAX)"));
         }

@@ -1,5 +1,6 @@
 //! A small spiking simulator with NEST 3.10's exact per-step semantics (lsm-semantics §1.1–1.8),
-//! enough for the paper's LSM and its variants.
+//! enough for the paper's LSM and its variants. Comparing it with NEST (replay of a NEST reference
+//! directory, export of a network) is `crate::nest`.
 //!
 //! Layout, NEST style, one concern per file:
 //!
@@ -18,7 +19,6 @@
 //! | [`network`] | the built network: CSR outgoing synapse lists, devices | §1.11 |
 //! | [`sim`] | the step loop and the [`sim::Observer`] hook (recording costs nothing when off) | §1.11 |
 //! | [`liquid_state`] | window-sum and last-spike (eq. 5) readout states | §1.9, §1.11.3 |
-//! | [`replay`] | load and re-run a NEST reference directory, compare everything | §2.3 fixture |
 //!
 //! Per step m (§1.11): devices emit (step currents into current slot m+D, Poisson events into
 //! spike slot m+d), every neuron updates from spike slot m and the current stored in step m−1,
@@ -34,7 +34,6 @@ pub mod izhikevich;
 pub mod liquid_state;
 pub mod network;
 pub mod poisson;
-pub mod replay;
 pub mod ring;
 pub mod sim;
 pub mod static_synapse;

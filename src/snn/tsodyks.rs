@@ -67,16 +67,16 @@ pub struct TsodyksParams {
 impl TsodyksParams {
     /// Range checks; `name` prefixes the field names in errors.
     pub fn validate(&self, name: &str) -> Result<()> {
-        use crate::reservoir::params::check;
-        check::in_range(&format!("{name}.big_u"), self.big_u, 1e-9, 1.0)?;
-        check::positive(&format!("{name}.tau_psc"), self.tau_psc)?;
-        check::non_negative(&format!("{name}.tau_fac"), self.tau_fac)?;
-        check::positive(&format!("{name}.tau_rec"), self.tau_rec)?;
+        use crate::validate;
+        validate::in_range(&format!("{name}.big_u"), self.big_u, 1e-9, 1.0)?;
+        validate::positive(&format!("{name}.tau_psc"), self.tau_psc)?;
+        validate::non_negative(&format!("{name}.tau_fac"), self.tau_fac)?;
+        validate::positive(&format!("{name}.tau_rec"), self.tau_rec)?;
         if self.tau_rec == self.tau_psc {
             return Err(Error::param(&format!("{name}.tau_rec"), self.tau_rec, "a value ≠ tau_psc"));
         }
-        check::in_range(&format!("{name}.u0"), self.u0, 0.0, 1.0)?;
-        check::in_range(&format!("{name}.x0"), self.x0, 0.0, 1.0)?;
+        validate::in_range(&format!("{name}.u0"), self.u0, 0.0, 1.0)?;
+        validate::in_range(&format!("{name}.x0"), self.x0, 0.0, 1.0)?;
         Ok(())
     }
 

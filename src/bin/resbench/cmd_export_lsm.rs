@@ -2,7 +2,8 @@ use std::path::PathBuf;
 
 use resbench::cpu_time::measure;
 use resbench::data::csv;
-use resbench::reservoir::lsm::{export, Lsm, LsmParams};
+use resbench::nest::export;
+use resbench::reservoir::lsm::{Lsm, LsmParams};
 use resbench::reservoir::{params, Reservoir};
 
 #[derive(clap::Args)]

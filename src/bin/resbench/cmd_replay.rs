@@ -1,6 +1,6 @@
 use std::path::PathBuf;
 
-use resbench::snn::replay::Case;
+use resbench::nest::replay::Case;
 
 #[derive(clap::Args)]
 pub struct Args {

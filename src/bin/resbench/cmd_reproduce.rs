@@ -1,7 +1,6 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use resbench::experiment::spike_trace::lsm_spike_hook;
 use resbench::experiment::regenerate::regenerate_datasets;
 use resbench::experiment::{Config, Harness, Kinds};
 
@@ -23,7 +22,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
     if a.regenerate_datasets {
         regenerate_datasets(&Config::load(&a.config)?)?;
     }
-    let h = Harness::new(&a.config, &a.out, Kinds::registry())?.with_spike_hook(lsm_spike_hook());
+    let h = Harness::new(&a.config, &a.out, Kinds::registry())?;
     let s = h.reproduce()?;
     for (stage, r) in [("selection (structure)", s.structure), ("selection (ridge)", s.ridge), ("test", s.final_), ("frontier (search)", s.frontier.search), ("frontier (test)", s.frontier.test)] {
         println!("{stage:<22} {} trials: {} run, {} already in results.csv", r.planned, r.ran, r.skipped);

@@ -3,12 +3,12 @@
 
 use std::path::PathBuf;
 
-use resbench::experiment::{search, Harness, Kinds};
+use resbench::experiment::{Harness, Kinds};
 use resbench::Error;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Model to search: the name of one of the config's [[models]] (kind lsm or esn).
+    /// Model to search: the name of one of the config's [[models]] (a kind with a search space).
     #[arg(long)]
     model: String,
     /// Neuron budget (LSM: n_exc + n_inh; ESN: units).
@@ -71,7 +71,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
     let text = edited(&a)?;
     let h = Harness::from_text(&text, &a.config, &a.out, Kinds::registry())?;
     h.save_config()?;
-    let r = search::run(&h, Some((&a.model, a.budget)))?;
+    let r = h.run_frontier(Some((&a.model, a.budget)))?;
     println!("search: {} trials: {} run, {} already in results.csv", r.search.planned, r.search.ran, r.search.skipped);
     println!("test:   {} trials: {} run, {} already in results.csv", r.test.planned, r.test.ran, r.test.skipped);
     let report = resbench::report::write_all(&a.out)?;

@@ -1,5 +1,6 @@
 //! Fig. 6: spike-rate map of the excitatory neurons: rate (Hz) of each E neuron in each readout
-//! window over the first seconds of the run, from `traces/spikes.csv` (the LSM's spike hook).
+//! window over the first seconds of the run, from `traces/spikes.csv` (the figure model's
+//! recorded run, `Reservoir::record_spikes`).
 
 use std::path::Path;
 
@@ -8,7 +9,7 @@ use plotters::style::colors::colormaps::ViridisRGB;
 
 use crate::error::Result;
 use crate::report::plot::{placeholder, svg, FONT};
-use crate::report::spikes::SpikeTrace;
+use crate::results::spikes::SpikeTrace;
 
 /// Readout windows shown.
 pub const WINDOWS: usize = 100;
@@ -33,7 +34,7 @@ pub fn draw(trace: Option<&SpikeTrace>, path: &Path) -> Result<()> {
         return placeholder(
             path,
             "Fig. 6: E-neuron rate map",
-            "no spike trace (traces/spikes.csv): the LSM's recorded run is not connected\nto the harness yet (Harness::with_spike_hook).",
+            "no spike trace (traces/spikes.csv): the figure model does not spike\n(Reservoir::spiking), or `resbench reproduce` has not run yet.",
         );
     };
     let r = rates(tr);

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use crate::error::Result;
 use crate::report::plot::{line_panel, placeholder, svg, Series, LEG_COLOURS, TARGET};
-use crate::report::spikes::SpikeTrace;
+use crate::results::spikes::SpikeTrace;
 
 /// Readout windows shown in (b).
 pub const WINDOWS: usize = 30;
@@ -28,7 +28,7 @@ pub fn draw(trace: Option<&SpikeTrace>, path: &Path) -> Result<()> {
         return placeholder(
             path,
             "Fig. 7: decay traces and state of one neuron",
-            "no spike trace (traces/spikes.csv): the LSM's recorded run is not connected\nto the harness yet (Harness::with_spike_hook).",
+            "no spike trace (traces/spikes.csv): the figure model does not spike\n(Reservoir::spiking), or `resbench reproduce` has not run yet.",
         );
     };
     let reads: Vec<f64> = tr.readout_ms.iter().copied().take(WINDOWS).collect();

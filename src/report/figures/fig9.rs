@@ -6,6 +6,7 @@ use std::path::Path;
 use crate::data::channels::Leg;
 use crate::error::Result;
 use crate::report::plot::{line_panel, placeholder, svg};
+use crate::results::Part;
 use crate::scenario::Scenario;
 
 use super::{head, leg_series, trace, GRF_AXIS, TIME_AXIS, VIEW_SAMPLES};
@@ -14,7 +15,7 @@ use super::{head, leg_series, trace, GRF_AXIS, TIME_AXIS, VIEW_SAMPLES};
 pub fn draw(out: &Path, model: &str, terrains: &[String], path: &Path) -> Result<()> {
     let mut traces = vec![];
     for t in terrains {
-        if let Some(tr) = trace(out, &crate::experiment::plan::trace_name(model, t, &Scenario::Clean))? {
+        if let Some(tr) = trace(out, &crate::results::traces::trace_name(model, t, &Scenario::Clean))? {
             traces.push((t.clone(), tr));
         }
     }
@@ -29,7 +30,7 @@ pub fn draw(out: &Path, model: &str, terrains: &[String], path: &Path) -> Result
                 &format!("FL leg, {t} terrain, first {VIEW_SAMPLES} test samples ({model})"),
                 TIME_AXIS,
                 GRF_AXIS,
-                &head(leg_series(tr, fl, "test"), VIEW_SAMPLES),
+                &head(leg_series(tr, fl, Part::Test), VIEW_SAMPLES),
                 None,
             )?;
         }

@@ -10,6 +10,7 @@ use plotters::prelude::*;
 use crate::error::Result;
 use crate::report::frontier::{Frontier, Point};
 use crate::report::plot::{placeholder, svg, FONT};
+use crate::results::Role;
 
 const COLOURS: [RGBColor; 4] = [RGBColor(214, 39, 40), RGBColor(31, 119, 180), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
 const PAPER: RGBColor = RGBColor(255, 127, 14);
@@ -37,7 +38,7 @@ pub fn draw(f: &Frontier, path: &Path) -> Result<()> {
     if datasets.is_empty() {
         return placeholder(path, "Accuracy–efficiency frontier", "no frontier results: configure [frontier] and run `resbench reproduce` or `resbench search`");
     }
-    let mut models: Vec<&str> = f.points.iter().filter(|p| p.role == "search").map(|p| p.model.as_str()).collect();
+    let mut models: Vec<&str> = f.points.iter().filter(|p| p.role == Role::Search).map(|p| p.model.as_str()).collect();
     models.sort();
     models.dedup();
     svg(path, (1500, 420 * datasets.len() as u32), |root| {
@@ -57,7 +58,7 @@ pub fn draw(f: &Frontier, path: &Path) -> Result<()> {
                 for (mi, m) in models.iter().enumerate() {
                     let c = COLOURS[mi % COLOURS.len()];
                     let mut line: Vec<(f64, f64)> =
-                        pts.iter().filter(|p| p.role == "search" && p.model == *m).map(|p| (x(p), p.test_mse.0)).filter(|p| p.0 > 0.0).collect();
+                        pts.iter().filter(|p| p.role == Role::Search && p.model == *m).map(|p| (x(p), p.test_mse.0)).filter(|p| p.0 > 0.0).collect();
                     line.sort_by(|a, b| a.0.total_cmp(&b.0));
                     chart
                         .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))?
@@ -65,13 +66,13 @@ pub fn draw(f: &Frontier, path: &Path) -> Result<()> {
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
                     chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
                 }
-                for p in pts.iter().filter(|p| p.role == "paper" && x(p) > 0.0) {
+                for p in pts.iter().filter(|p| p.role == Role::Paper && x(p) > 0.0) {
                     chart
                         .draw_series(std::iter::once(TriangleMarker::new((x(p), p.test_mse.0), 9, PAPER.filled())))?
                         .label(format!("paper: {}", p.model))
                         .legend(|(x, y)| TriangleMarker::new((x + 9, y), 6, PAPER.filled()));
                 }
-                for p in pts.iter().filter(|p| p.role == "baseline") {
+                for p in pts.iter().filter(|p| p.role == Role::Baseline) {
                     let y = p.test_mse.0;
                     chart
                         .draw_series(DashedLineSeries::new(vec![(x0, y), (x1, y)], 8, 5, BASE.stroke_width(2)))?

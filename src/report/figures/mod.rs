@@ -14,10 +14,10 @@ use std::path::Path;
 use crate::data::channels::LEGS;
 use crate::error::Result;
 use crate::report::plot::{Series, LEG_COLOURS, TARGET};
-use crate::report::traces::Trace;
+use crate::results::{Part, Trace};
 
 /// Target and prediction of leg `l` over the `part` samples of a trace, x in seconds.
-pub fn leg_series(tr: &Trace, l: usize, part: &str) -> Vec<Series> {
+pub fn leg_series(tr: &Trace, l: usize, part: Part) -> Vec<Series> {
     let idx = tr.indices(part);
     let pts = |a: &ndarray::Array2<f64>| idx.iter().map(|&i| (tr.t_s[i], a[[i, l]])).collect::<Vec<_>>();
     vec![
@@ -48,3 +48,25 @@ pub fn trace(out: &Path, name: &str) -> Result<Option<Trace>> {
 pub const GRF_AXIS: &str = "GRF (normalised to training range, 1)";
 /// Axis description of time.
 pub const TIME_AXIS: &str = "time (s)";
+
+#[cfg(test)]
+mod tests {
+    use crate::results::spikes::SpikeTrace;
+
+    #[test]
+    fn spike_figures_draw_from_a_trace() {
+        let dir = std::env::temp_dir().join(format!("resbench-spike-figs-{}", std::process::id()));
+        // a denser trace draws both figures
+        let spikes: Vec<Vec<f64>> = (0..18).map(|i| (0..400).map(|k| 0.7 * k as f64 * (i + 3) as f64 % 6000.0).collect()).collect();
+        let mut spikes = spikes;
+        spikes.iter_mut().for_each(|s| s.sort_by(f64::total_cmp));
+        let t = SpikeTrace::new(spikes, 14, (1..=100).map(|k| 60.0 * k as f64).collect(), 20.0, 60.0);
+        super::fig6::draw(Some(&t), &dir.join("fig6.svg")).unwrap();
+        super::fig7::draw(Some(&t), &dir.join("fig7.svg")).unwrap();
+        let svg = std::fs::read_to_string(dir.join("fig7.svg")).unwrap();
+        assert!(svg.contains("neuron 7") && svg.contains("time (ms)"));
+        let rates = super::fig6::rates(&t);
+        assert_eq!(rates.len(), 14);
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}

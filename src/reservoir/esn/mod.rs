@@ -25,6 +25,7 @@
 
 pub mod matrix;
 pub mod params;
+pub mod search;
 pub mod tanh;
 pub mod weights;
 
@@ -34,7 +35,6 @@ pub use matrix::{Kernel, Matrix};
 pub use params::{EsnParams, Storage};
 
 use super::{check_inputs, params as pmap, ModelSpec, Ops, ParamMap, Reservoir, Run};
-use crate::data::channels::N_TORQUES;
 use crate::data::encoding::Encoding;
 use crate::error::{Error, Result};
 
@@ -154,9 +154,9 @@ impl Esn {
     }
 }
 
-fn build(p: &ParamMap, seed: u64) -> Result<Box<dyn Reservoir>> {
+fn build(p: &ParamMap, input_dim: usize, seed: u64) -> Result<Box<dyn Reservoir>> {
     let p: EsnParams = pmap::from_map("esn", p)?;
-    Ok(Box::new(Esn::new(&p, N_TORQUES, seed)?))
+    Ok(Box::new(Esn::new(&p, input_dim, seed)?))
 }
 
 /// Registry entry.
@@ -164,6 +164,7 @@ pub const SPEC: ModelSpec = ModelSpec {
     name: "esn",
     about: "leaky tanh Echo State Network (ReservoirPy names; 100 units, sr 0.9 by default)",
     build,
+    search: Some(search::SPACE),
 };
 
 impl Reservoir for Esn {

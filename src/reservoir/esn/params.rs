@@ -20,7 +20,7 @@
 //! defaults to 0.
 
 use crate::error::{Error, Result};
-use crate::reservoir::params::check;
+use crate::validate;
 
 /// Largest reservoir accepted: the spectral radius is computed from all eigenvalues of a dense
 /// copy of W (O(units³) time, O(units²) memory; ≈ 10 s at 2 000 units on one core).
@@ -98,14 +98,14 @@ fn unit_interval_open_left(name: &str, v: f64) -> Result<()> {
 impl EsnParams {
     /// Check every field against its range; the error names the first bad field.
     pub fn validate(&self) -> Result<()> {
-        check::count("units", self.units, 1, MAX_UNITS)?;
-        check::non_negative("sr", self.sr)?;
+        validate::count("units", self.units, 1, MAX_UNITS)?;
+        validate::non_negative("sr", self.sr)?;
         unit_interval_open_left("lr", self.lr)?;
-        check::non_negative("input_scaling", self.input_scaling)?;
-        check::non_negative("bias", self.bias)?;
+        validate::non_negative("input_scaling", self.input_scaling)?;
+        validate::non_negative("bias", self.bias)?;
         unit_interval_open_left("rc_connectivity", self.rc_connectivity)?;
         unit_interval_open_left("input_connectivity", self.input_connectivity)?;
-        check::count("washout", self.washout, 0, 1_000_000)?;
+        validate::count("washout", self.washout, 0, 1_000_000)?;
         Ok(())
     }
 }

@@ -37,7 +37,7 @@ fn positions<R: rand::Rng>(rng: &mut R, rows: usize, cols: usize, nnz: usize) ->
 
 /// Largest |eigenvalue| of a square matrix.
 pub fn spectral_radius(a: ArrayView2<f64>) -> Result<f64> {
-    crate::readout::blas::single_threaded();
+    crate::linalg::single_threaded();
     let ev = a.eigvals().map_err(|e| Error::numerical("ESN spectral radius (LAPACK dgeev)", e.to_string()))?;
     Ok(ev.iter().fold(0.0f64, |m, z| m.max(z.norm())))
 }

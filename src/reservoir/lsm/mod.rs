@@ -30,15 +30,18 @@
 //!   states. The step loop allocates nothing.
 
 pub mod build;
-pub mod export;
 pub mod params;
+pub mod search;
+pub mod stimulus;
+
+use std::ops::Range;
 
 use ndarray::{Array2, ArrayView2};
 
 pub use params::LsmParams;
 use params::{Gap, StateKind};
 
-use super::{check_inputs, params as pmap, ModelSpec, Ops, ParamMap, Reservoir, Run};
+use super::{check_inputs, params as pmap, ModelSpec, Ops, ParamMap, Reservoir, Run, SpikeTrace};
 use crate::data::channels::N_TORQUES;
 use crate::data::encoding::Encoding;
 use crate::error::{Error, Result};
@@ -46,9 +49,9 @@ use crate::seed::{self, Purpose};
 use crate::snn::liquid_state::LiquidState;
 use crate::snn::network::Network;
 use crate::snn::poisson::Poisson;
-use crate::snn::replay::protocol_generators;
 use crate::snn::sim::{simulate, Observer, SpikeRecorder, Stats};
 use crate::snn::time::{ms_to_steps, stamp_ms, H};
+use stimulus::protocol_generators;
 
 /// The built LSM (immutable).
 #[derive(Debug, Clone)]
@@ -93,10 +96,17 @@ impl LsmRecording {
 }
 
 impl Lsm {
-    /// Validate `p` and build with master `seed`.
+    /// Validate `p` and build with master `seed`, for the GRF task's 12 torque channels.
     pub fn new(p: LsmParams, seed: u64) -> Result<Self> {
+        Lsm::with_inputs(p, N_TORQUES, seed)
+    }
+
+    /// Validate `p` and build for `n_in` input channels (one encoder neuron each) with master `seed`.
+    pub fn with_inputs(p: LsmParams, n_in: usize, seed: u64) -> Result<Self> {
         p.validate()?;
-        let n_in = N_TORQUES;
+        if n_in == 0 {
+            return Err(Error::param("lsm inputs", n_in, "at least one input channel"));
+        }
         let net = build::build_network(&p, n_in, seed)?;
         let n_read = if p.readout_inh { p.n_exc + p.n_inh } else { p.n_exc };
         let readout = (n_in..n_in + n_read).collect();
@@ -113,6 +123,16 @@ impl Lsm {
         &self.net
     }
 
+    /// The master seed (network and noise streams).
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Readout neurons (indices into the neuron list), one per state column.
+    pub fn readout_neurons(&self) -> &[usize] {
+        &self.readout
+    }
+
     /// Neuron labels.
     pub fn labels(&self) -> Vec<String> {
         let p = &self.params;
@@ -122,7 +142,8 @@ impl Lsm {
             .collect()
     }
 
-    fn steps(&self, n: usize) -> (u64, u64, u64) {
+    /// The schedule of `n` patterns: (first readout stamp, readout interval, steps simulated).
+    pub fn schedule(&self, n: usize) -> (u64, u64, u64) {
         let p = &self.params;
         let first = ms_to_steps(p.t0_ms + p.stim_length_ms + p.readout_delay_ms) as u64;
         let interval = ms_to_steps(p.stim_interval_ms) as u64;
@@ -139,7 +160,7 @@ impl Lsm {
         let p = &self.params;
         let n = inputs.nrows();
         let gens = protocol_generators(inputs, self.n_in, p.t0_ms, p.stim_interval_ms, p.stim_length_ms, p.gap == Gap::Hold)?;
-        let (first, interval, n_steps) = self.steps(n);
+        let (first, interval, n_steps) = self.schedule(n);
         let window = ms_to_steps(p.state_window_ms) as u64;
         let state = LiquidState::new(&self.readout, self.net.neurons(), first, interval, n, window, p.state_tau_ms);
         let mut noise = Poisson::new(self.net.external().len(), p.noise_rate_hz, H, 1, seed::rng(self.seed, Purpose::Noise));
@@ -181,9 +202,9 @@ impl Lsm {
     }
 }
 
-fn build_boxed(p: &ParamMap, seed: u64) -> Result<Box<dyn Reservoir>> {
+fn build_boxed(p: &ParamMap, input_dim: usize, seed: u64) -> Result<Box<dyn Reservoir>> {
     let params: LsmParams = pmap::from_map("lsm", p)?;
-    Ok(Box::new(Lsm::new(params, seed)?))
+    Ok(Box::new(Lsm::with_inputs(params, input_dim, seed)?))
 }
 
 /// Registry entry.
@@ -191,6 +212,7 @@ pub const SPEC: ModelSpec = ModelSpec {
     name: "lsm",
     about: "the paper's LSM: 12 Izhikevich encoders, 14 E + 4 I liquid, tsodyks synapses, NEST-exact",
     build: build_boxed,
+    search: Some(search::SPACE),
 };
 
 impl Reservoir for Lsm {
@@ -214,6 +236,34 @@ impl Reservoir for Lsm {
     }
     fn washout(&self) -> usize {
         self.params.washout
+    }
+    /// The liquid: n_exc + n_inh (the encoders are not part of the budget).
+    fn liquid_neurons(&self) -> usize {
+        self.params.n_exc + self.params.n_inh
+    }
+    fn spiking(&self) -> bool {
+        true
+    }
+    /// A recorded run over every sample (as the trial runs it); the trace keeps the liquid's
+    /// spikes from one window before the readout preceding `keep` to its last readout.
+    fn record_spikes(&self, inputs: ArrayView2<f64>, keep: Range<usize>) -> Result<Option<SpikeTrace>> {
+        let n = inputs.nrows();
+        if keep.is_empty() || keep.end > n {
+            return Err(Error::param("spike trace samples", format!("{keep:?}"), &format!("a non-empty range inside the {n} samples")));
+        }
+        let p = &self.params;
+        let rec = self.run_recorded(inputs)?;
+        let (first, last) = (keep.start, keep.end);
+        // the span of these patterns: from the previous readout to the last readout
+        let lo = if first == 0 { 0.0 } else { rec.readout_ms[first - 1] };
+        let hi = rec.readout_ms[last - 1];
+        let liquid: Vec<usize> = (0..rec.labels.len()).filter(|&i| rec.labels[i].starts_with(['E', 'I'])).collect();
+        let spikes_ms = liquid
+            .iter()
+            .map(|&i| rec.spike_times_ms(i).into_iter().filter(|t| *t > lo - p.state_window_ms && *t <= hi).collect())
+            .collect();
+        let readout_ms = rec.readout_ms[first..last].to_vec();
+        Ok(Some(SpikeTrace::new(spikes_ms, p.n_exc, readout_ms, p.state_tau_ms, p.state_window_ms)))
     }
     fn run(&self, inputs: ArrayView2<f64>) -> Result<Run> {
         let (state, st, _) = self.simulate_with(inputs, &mut ())?;

@@ -4,7 +4,7 @@
 //! (jumps of V_m), currents in pA.
 
 use crate::error::{Error, Result};
-use crate::reservoir::params::check;
+use crate::validate;
 use crate::snn::draw::Dist;
 use crate::snn::izhikevich::{IzhParams, UInit};
 
@@ -244,7 +244,7 @@ impl Default for LsmParams {
 }
 
 fn on_grid(name: &str, v: f64, lo: f64, hi: f64) -> Result<()> {
-    check::in_range(name, v, lo, hi)?;
+    validate::in_range(name, v, lo, hi)?;
     if ((v / 0.1).round() * 0.1 - v).abs() > 1e-9 {
         return Err(Error::param(name, v, "a multiple of the 0.1 ms resolution"));
     }
@@ -252,10 +252,10 @@ fn on_grid(name: &str, v: f64, lo: f64, hi: f64) -> Result<()> {
 }
 
 fn delay(name: &str, mean: f64, std: f64, low: f64, high: f64) -> Result<Dist> {
-    check::in_range(&format!("{name}_mean"), mean, 0.0, 10_000.0)?;
-    check::in_range(&format!("{name}_std"), std, 0.0, 10_000.0)?;
-    check::in_range(&format!("{name}_low"), low, 0.1, 10_000.0)?;
-    check::in_range(&format!("{name}_high"), high, low, 10_000.0)?;
+    validate::in_range(&format!("{name}_mean"), mean, 0.0, 10_000.0)?;
+    validate::in_range(&format!("{name}_std"), std, 0.0, 10_000.0)?;
+    validate::in_range(&format!("{name}_low"), low, 0.1, 10_000.0)?;
+    validate::in_range(&format!("{name}_high"), high, low, 10_000.0)?;
     let d = Dist::Redraw { mean, std, min: low, max: high };
     d.validate(&format!("{name} (mean, std, low, high)"))?;
     Ok(d)
@@ -264,34 +264,34 @@ fn delay(name: &str, mean: f64, std: f64, low: f64, high: f64) -> Result<Dist> {
 impl LsmParams {
     /// Check every field; errors name the field and its range.
     pub fn validate(&self) -> Result<()> {
-        check::count("n_exc", self.n_exc, 1, 100_000)?;
-        check::count("n_inh", self.n_inh, 0, 100_000)?;
+        validate::count("n_exc", self.n_exc, 1, 100_000)?;
+        validate::count("n_inh", self.n_inh, 0, 100_000)?;
         self.izh().validate()?;
         on_grid("t0_ms", self.t0_ms, 0.1, 10_000.0)?;
         on_grid("stim_interval_ms", self.stim_interval_ms, 0.2, 10_000.0)?;
         on_grid("stim_length_ms", self.stim_length_ms, 0.1, self.stim_interval_ms)?;
         on_grid("readout_delay_ms", self.readout_delay_ms, 0.0, 10_000.0)?;
         on_grid("gen_delay_ms", self.gen_delay_ms, 0.1, 100.0)?;
-        check::count("input_outdegree", self.input_outdegree, 0, self.n_targets().max(1) * 100)?;
-        check::in_range("input_w_low", self.input_w_low, -1e4, 1e4)?;
-        check::in_range("input_w_high", self.input_w_high, self.input_w_low, 1e4)?;
+        validate::count("input_outdegree", self.input_outdegree, 0, self.n_targets().max(1) * 100)?;
+        validate::in_range("input_w_low", self.input_w_low, -1e4, 1e4)?;
+        validate::in_range("input_w_high", self.input_w_high, self.input_w_low, 1e4)?;
         self.input_delay()?;
-        check::in_range("w_rel_std", self.w_rel_std, 0.0, 10.0)?;
+        validate::in_range("w_rel_std", self.w_rel_std, 0.0, 10.0)?;
         for (n, v) in [("w_scale_ee", self.w_scale_ee), ("w_scale_ei", self.w_scale_ei), ("w_scale_ie", self.w_scale_ie), ("w_scale_ii", self.w_scale_ii)] {
-            check::in_range(n, v, 0.0, 1000.0)?;
+            validate::in_range(n, v, 0.0, 1000.0)?;
         }
         for (n, v) in [("indegree_ee", self.indegree_ee), ("indegree_ei", self.indegree_ei), ("indegree_ie", self.indegree_ie), ("indegree_ii", self.indegree_ii)] {
-            check::count(n, v, 0, 10_000)?;
+            validate::count(n, v, 0, 10_000)?;
         }
         // With n_inh = 0 the I-sourced rules have no sources and are skipped (not an error).
         self.liquid_delay()?;
-        check::in_range("noise_rate_hz", self.noise_rate_hz, 0.0, 10_000.0)?;
-        check::in_range("noise_w_mean", self.noise_w_mean, -1e4, 1e4)?;
-        check::in_range("noise_w_std", self.noise_w_std, 0.0, 1e4)?;
+        validate::in_range("noise_rate_hz", self.noise_rate_hz, 0.0, 10_000.0)?;
+        validate::in_range("noise_w_mean", self.noise_w_mean, -1e4, 1e4)?;
+        validate::in_range("noise_w_std", self.noise_w_std, 0.0, 1e4)?;
         self.noise_delay()?;
-        check::in_range("state_tau_ms", self.state_tau_ms, 1e-3, 10_000.0)?;
+        validate::in_range("state_tau_ms", self.state_tau_ms, 1e-3, 10_000.0)?;
         on_grid("state_window_ms", self.state_window_ms, 0.1, 10_000.0)?;
-        check::count("washout", self.washout, 0, 1_000_000)?;
+        validate::count("washout", self.washout, 0, 1_000_000)?;
         Ok(())
     }
 

@@ -1,18 +1,27 @@
-//! Experiment configs (TOML): datasets, models with parameters, seeds, scenarios, the LSM
-//! topology grid, the ESN search and the readout ridge values. Every table denies unknown keys;
+//! Experiment configs (TOML): datasets, models with parameters, seeds, scenarios, the topology
+//! grid, the structural search, the readout ridge values and the frontier ([`frontier`]). Every table denies unknown keys;
 //! [`Config::load`] parses and range-checks everything before anything runs, and every error
 //! names the file and the key (`protocol.train_frac`, `grid.x.to`, …).
 //!
 //! Relative dataset paths are resolved against the current directory (the repository root when
 //! run as `cargo run -- reproduce`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+pub mod entries;
+pub mod frontier;
+pub mod sections;
 
 use serde::Deserialize;
 
 use crate::data::channels::{Leg, JOINTS};
 use crate::error::{Error, Result};
-use crate::reservoir::ParamMap;
+use crate::scenario::Scenario;
+
+use entries::{bad, is_word};
+pub use entries::{DatasetConfig, ModelConfig, ModelRun};
+pub use frontier::FrontierConfig;
+pub use sections::{Axis, Figures, GridConfig, Scenarios, SearchConfig, SearchRange, WindowConfig};
 
 /// A whole experiment.
 #[derive(Debug, Clone, Deserialize)]
@@ -39,7 +48,7 @@ pub struct Config {
     pub figures: Figures,
     /// Accuracy–efficiency frontier: searches under neuron budgets (issue 9).
     #[serde(default)]
-    pub frontier: Option<super::frontier_config::FrontierConfig>,
+    pub frontier: Option<FrontierConfig>,
 }
 
 /// The protocol (DESIGN.md "Protocol").
@@ -76,160 +85,6 @@ impl Default for Protocol {
     }
 }
 
-/// One terrain's dataset.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DatasetConfig {
-    /// Terrain name used in tables (`flat`, `downhill`, `uphill`).
-    pub name: String,
-    /// CSV in the dataset schema.
-    pub path: PathBuf,
-}
-
-/// One model: `{ name = "lsm_paper", kind = "lsm", params = { … } }`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ModelConfig {
-    /// Name in tables and figures (unique).
-    pub name: String,
-    /// Registry name (`resbench list`) or a kind added through the harness API.
-    pub kind: String,
-    /// Hyperparameters handed to the builder (validated by the model itself).
-    #[serde(default)]
-    pub params: ParamMap,
-}
-
-/// Fault scenarios (Table II, Figs. 10–11).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Scenarios {
-    /// Terrain the fault scenarios run on; default "flat".
-    pub terrain: String,
-    /// Each leg's three sensors faulty over the whole test set (Table II); default true.
-    pub leg_faults: bool,
-    /// Single-joint faults over the whole test set, e.g. `["FR_k", "HL_h2"]`; default none.
-    pub joint_faults: Vec<String>,
-    /// A leg faulty over a window of *test* samples (Fig. 11: FR, 200–800).
-    pub window: Option<WindowConfig>,
-    /// Apply each fault also to the second half of the training part (fault-aware training);
-    /// default false (the paper trains fault-free).
-    pub fault_aware_training: bool,
-}
-
-impl Default for Scenarios {
-    fn default() -> Self {
-        Scenarios {
-            terrain: "flat".into(),
-            leg_faults: true,
-            joint_faults: vec![],
-            window: Some(WindowConfig { leg: "FR".into(), start: 200, end: 800 }),
-            fault_aware_training: false,
-        }
-    }
-}
-
-/// A fault window in test-sample indices (0 = first test sample), half-open.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WindowConfig {
-    /// Faulty leg (FR, HR, FL, HL).
-    pub leg: String,
-    /// First faulty test sample.
-    pub start: usize,
-    /// One past the last faulty test sample.
-    pub end: usize,
-}
-
-/// An integer axis `from..=to` by `step`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Axis {
-    /// Model parameter it sets (e.g. `n_exc`).
-    pub param: String,
-    /// First value (≥ 0).
-    pub from: i64,
-    /// Last value (≥ from).
-    pub to: i64,
-    /// Step (≥ 1); default 1.
-    #[serde(default = "one")]
-    pub step: i64,
-}
-
-fn one() -> i64 {
-    1
-}
-
-impl Axis {
-    /// The values of the axis.
-    pub fn values(&self) -> Vec<i64> {
-        (self.from..=self.to).step_by(self.step.max(1) as usize).collect()
-    }
-}
-
-/// Fig. 4: validation MSE over two integer parameters of one model.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GridConfig {
-    /// Name of the model (in `models`) whose parameters are varied.
-    pub model: String,
-    /// x axis (E neurons in the paper).
-    pub x: Axis,
-    /// y axis (I neurons in the paper).
-    pub y: Axis,
-}
-
-/// A search range for one hyperparameter.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SearchRange {
-    /// Lower bound.
-    pub min: f64,
-    /// Upper bound (≥ min).
-    pub max: f64,
-    /// Sample log-uniformly (needs min > 0); default false (uniform).
-    #[serde(default)]
-    pub log: bool,
-}
-
-/// Random search over real hyperparameters of one model; the name `ridge` is the readout's.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SearchConfig {
-    /// Name of the model (in `models`) searched.
-    pub model: String,
-    /// Number of sampled configurations (compare with the grid's cell count). [1, 100000].
-    pub trials: usize,
-    /// Seed of the search trajectory (`Purpose::Search`); default 1.
-    #[serde(default = "one_u64")]
-    pub seed: u64,
-    /// Parameter → range, e.g. `sr = { min = 0.1, max = 1.5 }`.
-    pub space: std::collections::BTreeMap<String, SearchRange>,
-}
-
-fn one_u64() -> u64 {
-    1
-}
-
-/// The trials that write time-series traces for Figs. 8, 9, 11.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Figures {
-    /// Model drawn (default: the first model of `models`).
-    pub model: Option<String>,
-    /// The fixed seed of the figure network (default 1).
-    pub seed: u64,
-}
-
-impl Default for Figures {
-    fn default() -> Self {
-        Figures { model: None, seed: 1 }
-    }
-}
-
-fn bad(file: &Path, key: &str, value: impl std::fmt::Display, expected: &str) -> Error {
-    Error::Config { file: file.to_path_buf(), msg: format!("key `{key}` = {value}: expected {expected}") }
-}
-
 impl Config {
     /// Read, parse and validate a config file.
     pub fn load(path: &Path) -> Result<Config> {
@@ -258,6 +113,39 @@ impl Config {
     /// Table-cell seeds `1..=seeds`.
     pub fn seeds(&self) -> Vec<u64> {
         (1..=self.protocol.seeds).collect()
+    }
+
+    /// The fault scenarios of the config, in order: every leg (if `leg_faults`), the joint
+    /// faults, then the window.
+    pub fn fault_scenarios(&self) -> Vec<Scenario> {
+        let s = &self.scenarios;
+        let mut out = vec![];
+        if s.leg_faults {
+            out.extend(Leg::ALL.iter().map(|l| Scenario::Leg(*l)));
+        }
+        for j in &s.joint_faults {
+            if let Some((l, k)) = j.split_once('_') {
+                if let (Some(l), Some(k)) = (Leg::parse(l), JOINTS.iter().position(|x| *x == k)) {
+                    out.push(Scenario::Joint(l, k));
+                }
+            }
+        }
+        if let Some(w) = &s.window {
+            if let Some(l) = Leg::parse(&w.leg) {
+                out.push(Scenario::Window(l, w.start, w.end));
+            }
+        }
+        out
+    }
+
+    /// The run name of a fault scenario under this config's training (`_fatrain` when fault-aware).
+    pub fn fault_run_name(&self, s: &Scenario) -> String {
+        s.run_name(self.scenarios.fault_aware_training)
+    }
+
+    /// The window scenario (Fig. 11), if configured.
+    pub fn window_scenario(&self) -> Option<Scenario> {
+        self.fault_scenarios().into_iter().find(|s| matches!(s, Scenario::Window(..)))
     }
 
     /// Range checks that need no data and no model (those come in `Harness::new`).
@@ -372,14 +260,10 @@ impl Config {
             }
         }
         if let Some(fr) = &self.frontier {
-            fr.validate(self, f)?;
+            fr.validate(&self.models, &self.datasets, f)?;
         }
         Ok(())
     }
-}
-
-fn is_word(s: &str) -> bool {
-    s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
 #[cfg(test)]

@@ -23,6 +23,8 @@ use crate::data::channels::LEGS;
 use crate::error::{Error, Result};
 use crate::metrics::{LegMetrics, Metrics};
 
+use super::Part;
+
 /// File name of the store inside the output directory.
 pub const RESULTS: &str = "results.csv";
 /// File name of the timings inside the output directory.
@@ -84,13 +86,13 @@ fn leg_values(m: &LegMetrics) -> [f64; 4] {
 }
 
 impl ResultRow {
-    /// Metrics of a part name (`train`, `val`, `test`).
-    pub fn part(&self, p: &str) -> Option<&Metrics> {
+    /// Metrics of a part (none for the washout).
+    pub fn part(&self, p: Part) -> Option<&Metrics> {
         match p {
-            "train" => Some(&self.train),
-            "val" => self.val.as_ref(),
-            "test" => Some(&self.test),
-            _ => None,
+            Part::Train => Some(&self.train),
+            Part::Val => self.val.as_ref(),
+            Part::Test => Some(&self.test),
+            Part::Washout => None,
         }
     }
 

@@ -11,16 +11,17 @@ use std::collections::HashMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use super::izhikevich::{IzhParams, UInit};
-use super::liquid_state::LiquidState;
-use super::network::{CurrentConn, ExtConn, Network, NetworkBuilder};
-use super::poisson::Replayed;
-use super::sim::{simulate, Observer};
-use super::static_synapse::Static;
-use super::step_current::StepCurrent;
-use super::time::{delay_steps, ms_to_steps};
-use super::tsodyks::Tsodyks;
 use crate::error::{Error, Result};
+use crate::reservoir::lsm::stimulus::protocol_generators;
+use crate::snn::izhikevich::{IzhParams, UInit};
+use crate::snn::liquid_state::LiquidState;
+use crate::snn::network::{CurrentConn, ExtConn, Network, NetworkBuilder};
+use crate::snn::poisson::Replayed;
+use crate::snn::sim::{simulate, Observer};
+use crate::snn::static_synapse::Static;
+use crate::snn::step_current::StepCurrent;
+use crate::snn::time::{delay_steps, ms_to_steps};
+use crate::snn::tsodyks::Tsodyks;
 
 /// Tolerance on states (NEST's were summed by numpy, pairwise).
 pub const STATE_TOL: f64 = 1e-12;
@@ -324,34 +325,6 @@ impl Case {
         rep.n_exc = self.n_exc;
         Ok(rep)
     }
-}
-
-/// The generators of the §1.11 protocol: pattern k switches generator c to X[k][c] at
-/// t0 + k·interval and (gap "zero") to 0 at t0 + k·interval + length.
-pub fn protocol_generators(x: ndarray::ArrayView2<f64>, n_gen: usize, t0: f64, interval: f64, length: f64, hold: bool) -> Result<Vec<StepCurrent>> {
-    let on = ms_to_steps(t0);
-    let iv = ms_to_steps(interval);
-    let len = ms_to_steps(length);
-    if on < 1 || iv < 1 || len < 1 || len > iv || x.ncols() < n_gen {
-        return Err(Error::param("protocol", format!("t0 {t0}, interval {interval}, length {length}"), "t0 ≥ 0.1 ms, 0 < length ≤ interval"));
-    }
-    let zero_gap = !hold && len < iv;
-    (0..n_gen)
-        .map(|c| {
-            let mut s = Vec::with_capacity(2 * x.len());
-            let mut v = Vec::with_capacity(2 * x.len());
-            for (k, row) in x.rows().into_iter().enumerate() {
-                let o = (on + iv * k as i64) as u64;
-                s.push(o);
-                v.push(row[c]);
-                if zero_gap {
-                    s.push(o + len as u64);
-                    v.push(0.0);
-                }
-            }
-            StepCurrent::from_stamps(s, v)
-        })
-        .collect()
 }
 
 fn count_common<T: Ord>(a: &[T], b: &[T]) -> usize {

@@ -1,52 +1,24 @@
-//! The spike trace of one LSM run, for Figs. 6 and 7: spike times per neuron and the readout
-//! times, `reports/traces/spikes.csv`:
+//! The file format of a spiking model's recorded run ([`SpikeTrace`], for Figs. 6 and 7): spike
+//! times per neuron and the readout times, `reports/traces/spikes.csv`:
 //!
 //! ```text
 //! event, neuron, t_ms      event ∈ {E, I, readout, tau_ms, window_ms}
 //! ```
 //!
-//! `E`/`I` rows are spikes of liquid neuron `neuron` (E neurons first, as the LSM numbers them);
+//! `E`/`I` rows are spikes of liquid neuron `neuron` (E neurons first);
 //! `readout` rows are the times at which the state is read (neuron empty); `tau_ms` and
 //! `window_ms` carry the state's decay constant and window in `t_ms` (lsm-semantics §1.11:
 //! state_i(r) = Σ_{r−W < t_s < r} exp(−(r − t_s)/τ) over neuron i's spikes t_s).
 //!
-//! The LSM's recorded-run API fills a [`SpikeTrace`] through the harness's spike hook
-//! (`Harness::with_spike_hook`); [`SpikeTrace::new`] is the constructor it calls.
+//! A spiking model fills a [`SpikeTrace`] in `Reservoir::record_spikes`; the harness writes it for
+//! the figure model, and the report reads it back.
 
 use std::path::Path;
 
 use crate::error::{Error, Result};
-
-/// Spikes of the liquid and the readout grid.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SpikeTrace {
-    /// Spike times (ms) per liquid neuron; the first `n_exc` are excitatory.
-    pub spikes_ms: Vec<Vec<f64>>,
-    /// Number of excitatory neurons.
-    pub n_exc: usize,
-    /// Readout times (ms).
-    pub readout_ms: Vec<f64>,
-    /// State decay constant τ (ms).
-    pub tau_ms: f64,
-    /// State window W (ms).
-    pub window_ms: f64,
-}
+pub use crate::reservoir::spikes::SpikeTrace;
 
 impl SpikeTrace {
-    /// The hook's entry point: spike times per neuron (E first), readout times, τ and window.
-    pub fn new(spikes_ms: Vec<Vec<f64>>, n_exc: usize, readout_ms: Vec<f64>, tau_ms: f64, window_ms: f64) -> SpikeTrace {
-        SpikeTrace { spikes_ms, n_exc, readout_ms, tau_ms, window_ms }
-    }
-
-    /// The state of neuron `i` at each readout time (independent of the LSM's own code path).
-    pub fn state(&self, i: usize) -> Vec<f64> {
-        let s = &self.spikes_ms[i];
-        self.readout_ms
-            .iter()
-            .map(|&r| s.iter().filter(|&&t| t > r - self.window_ms && t < r).map(|&t| (-(r - t) / self.tau_ms).exp()).sum())
-            .collect()
-    }
-
     /// Write the trace atomically.
     pub fn write(&self, path: &Path) -> Result<()> {
         let mut s = String::from("event,neuron,t_ms\n");
@@ -117,22 +89,11 @@ mod tests {
     }
 
     #[test]
-    fn file_round_trip_and_figures_draw() {
+    fn file_round_trip() {
         let dir = std::env::temp_dir().join(format!("resbench-spikes-{}", std::process::id()));
         let p = dir.join("spikes.csv");
         trace().write(&p).unwrap();
         assert_eq!(SpikeTrace::read(&p).unwrap(), trace());
-        // a denser trace draws both figures
-        let spikes: Vec<Vec<f64>> = (0..18).map(|i| (0..400).map(|k| 0.7 * k as f64 * (i + 3) as f64 % 6000.0).collect()).collect();
-        let mut spikes = spikes;
-        spikes.iter_mut().for_each(|s| s.sort_by(f64::total_cmp));
-        let t = SpikeTrace::new(spikes, 14, (1..=100).map(|k| 60.0 * k as f64).collect(), 20.0, 60.0);
-        crate::report::figures::fig6::draw(Some(&t), &dir.join("fig6.svg")).unwrap();
-        crate::report::figures::fig7::draw(Some(&t), &dir.join("fig7.svg")).unwrap();
-        let svg = std::fs::read_to_string(dir.join("fig7.svg")).unwrap();
-        assert!(svg.contains("neuron 7") && svg.contains("time (ms)"));
-        let rates = crate::report::figures::fig6::rates(&t);
-        assert_eq!(rates.len(), 14);
         if std::env::var_os("RESBENCH_KEEP").is_none() {
             let _ = std::fs::remove_dir_all(dir);
         }

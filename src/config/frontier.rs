@@ -24,19 +24,17 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::results::Role;
 
-use super::config::{Config, DatasetConfig, ModelConfig};
-
-/// Search kinds that have a search space (`search_space.rs`).
-pub const SEARCHABLE: [&str; 2] = ["lsm", "esn"];
+use super::entries::{bad, is_word, DatasetConfig, ModelConfig};
 
 /// The `[frontier]` section.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FrontierConfig {
-    /// Models searched: names of `[[models]]` entries of a searchable kind (`lsm`, `esn`); their
-    /// params are the base that the search overrides.
+    /// Models searched: names of `[[models]]` entries of a kind with a search space (the
+    /// harness checks the kind); their params are the base that the search overrides.
     pub models: Vec<String>,
     /// Neuron budgets; default [18, 50, 100, 200]. Each in [2, 10000].
     #[serde(default = "default_budgets")]
@@ -81,39 +79,32 @@ fn ten() -> u64 {
     10
 }
 
-fn bad(file: &Path, key: &str, value: impl std::fmt::Display, expected: &str) -> Error {
-    Error::Config { file: file.to_path_buf(), msg: format!("key `{key}` = {value}: expected {expected}") }
-}
-
 impl FrontierConfig {
     /// Seeds of rung `r`: 1..=eta^r (at most 100).
     pub fn rung_seeds(&self, r: usize) -> u64 {
         (self.eta as u64).saturating_pow(r as u32).min(100)
     }
 
-    /// The reference models (paper, baseline) with their role names.
-    pub fn references(&self) -> Vec<(&'static str, &ModelConfig)> {
+    /// The reference models (paper, baseline) with their roles.
+    pub fn references(&self) -> Vec<(Role, &ModelConfig)> {
         let mut v = vec![];
         if let Some(p) = &self.paper {
-            v.push(("paper", p));
+            v.push((Role::Paper, p));
         }
         if let Some(b) = &self.baseline {
-            v.push(("baseline", b));
+            v.push((Role::Baseline, b));
         }
         v
     }
 
-    /// Range checks; every error names the key.
-    pub fn validate(&self, config: &Config, f: &Path) -> Result<()> {
+    /// Range checks against the config's `models` and `datasets`; every error names the key.
+    pub fn validate(&self, models: &[ModelConfig], datasets: &[DatasetConfig], f: &Path) -> Result<()> {
         if self.models.is_empty() {
             return Err(bad(f, "frontier.models", "[]", "at least one name of the [[models]]"));
         }
         for m in &self.models {
-            let Some(mc) = config.model(m) else {
+            if !models.iter().any(|mc| mc.name == *m) {
                 return Err(bad(f, "frontier.models", m, "the name of one of the [[models]]"));
-            };
-            if !SEARCHABLE.contains(&mc.kind.as_str()) {
-                return Err(bad(f, "frontier.models", m, &format!("a model of a searchable kind ({}), not `{}`", SEARCHABLE.join(", "), mc.kind)));
             }
         }
         if self.budgets.is_empty() || self.budgets.iter().any(|b| !(2..=10_000).contains(b)) {
@@ -132,19 +123,19 @@ impl FrontierConfig {
             return Err(bad(f, "frontier.test_seeds", self.test_seeds, "an integer in [1, 1000]"));
         }
         for (role, m) in self.references() {
-            if m.name.is_empty() || !m.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
-                return Err(bad(f, &format!("frontier.{role}.name"), &m.name, "a name of letters, digits, `_` or `-`"));
+            if m.name.is_empty() || !is_word(&m.name) {
+                return Err(bad(f, &format!("frontier.{}.name", role.as_str()), &m.name, "a name of letters, digits, `_` or `-`"));
             }
         }
         if self.datasets.is_empty() {
             return Err(bad(f, "frontier.datasets", "[]", "at least one [[frontier.datasets]] entry"));
         }
         for (i, d) in self.datasets.iter().enumerate() {
-            let word = !d.name.is_empty() && d.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+            let word = !d.name.is_empty() && is_word(&d.name);
             if !word || self.datasets[..i].iter().any(|e| e.name == d.name) {
                 return Err(bad(f, "frontier.datasets.name", &d.name, "a unique name of letters, digits, `_` or `-`"));
             }
-            if let Some(o) = config.datasets.iter().find(|o| o.name == d.name && o.path != d.path) {
+            if let Some(o) = datasets.iter().find(|o| o.name == d.name && o.path != d.path) {
                 return Err(bad(
                     f,
                     "frontier.datasets.path",

@@ -1,4 +1,5 @@
-//! OpenBLAS threading. Debian's threaded OpenBLAS, called from inside rayon worker threads,
+//! Linear-algebra settings shared by every layer that calls LAPACK/BLAS (the ESN's spectral radius,
+//! the ridge readout). OpenBLAS threading: Debian's threaded OpenBLAS, called from inside rayon worker threads,
 //! overflows their stacks in `dgetrf_parallel` (crates.md "Pitfalls"). Parallelism comes from
 //! rayon over trials, so OpenBLAS is set to one thread, once, before the first solve.
 

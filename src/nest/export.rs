@@ -19,19 +19,20 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use ndarray::{s, Array2, ArrayView2};
+use ndarray::{Array2, ArrayView2};
 
-use super::params::Gap;
-use super::Lsm;
 use crate::atomic_file;
 use crate::data::dataset::Dataset;
 use crate::data::encoding::Encoding;
 use crate::error::{Error, Result};
+use crate::reservoir::lsm::params::Gap;
+use crate::reservoir::lsm::stimulus::protocol_generators;
+use crate::reservoir::lsm::Lsm;
+use crate::reservoir::{check_inputs, Reservoir};
 use crate::seed::{self, Purpose};
 use crate::snn::izhikevich::UInit;
 use crate::snn::liquid_state::LiquidState;
 use crate::snn::poisson::{Poisson, Trains};
-use crate::snn::replay::protocol_generators;
 use crate::snn::sim::simulate;
 use crate::snn::time::{stamp_ms, H};
 
@@ -60,8 +61,8 @@ pub fn encode_head(ds: &Dataset, n: usize) -> Result<Array2<f64>> {
         return Err(Error::param("patterns", n, &format!("2 ..= {} (the dataset's samples)", ds.len())));
     }
     let fit = ((FIT_FRAC * n as f64).floor() as usize).max(1);
-    let enc = Encoding::CURRENT_PA.fit(ds.torques.slice(s![..fit, ..]));
-    Ok(enc.apply(ds.torques.slice(s![..n, ..])))
+    let enc = Encoding::CURRENT_PA.fit_on(ds.torques.view(), 0..fit);
+    Ok(enc.apply(ds.torques.slice(ndarray::s![..n, ..])))
 }
 
 /// A [`Trains`] source that logs every event it hands out.
@@ -87,19 +88,19 @@ fn f(v: f64) -> String {
 
 /// Write `lsm` with `inputs` (n × 12, pA) to `dir` in the fixture format.
 pub fn export(lsm: &Lsm, inputs: ArrayView2<f64>, dir: &Path) -> Result<Exported> {
-    super::check_inputs(lsm, inputs)?;
-    let p = &lsm.params;
-    let net = &lsm.net;
+    check_inputs(lsm, inputs)?;
+    let p = lsm.params();
+    let net = lsm.network();
     let n = inputs.nrows();
-    let n_in = lsm.n_in;
+    let n_in = lsm.input_dim();
     let labels = lsm.labels();
-    let (first, interval, n_steps) = lsm.steps(n);
+    let (first, interval, n_steps) = lsm.schedule(n);
 
     // the run, with the noise logged
     let gens = protocol_generators(inputs, n_in, p.t0_ms, p.stim_interval_ms, p.stim_length_ms, p.gap == Gap::Hold)?;
     let window = crate::snn::time::ms_to_steps(p.state_window_ms) as u64;
-    let mut state = LiquidState::new(&lsm.readout, net.neurons(), first, interval, n, window, p.state_tau_ms);
-    let poisson = Poisson::new(net.external().len(), p.noise_rate_hz, H, 1, seed::rng(lsm.seed, Purpose::Noise));
+    let mut state = LiquidState::new(lsm.readout_neurons(), net.neurons(), first, interval, n, window, p.state_tau_ms);
+    let poisson = Poisson::new(net.external().len(), p.noise_rate_hz, H, 1, seed::rng(lsm.seed(), Purpose::Noise));
     let mut trains = Logged { inner: poisson, events: Vec::new() };
     let out = simulate(net, n_steps, &gens, &mut trains, &mut state)?;
     let mut events: Vec<(usize, u64, u32)> = trains.events.into_iter().filter(|e| e.1 < n_steps).collect();
@@ -165,7 +166,7 @@ pub fn export(lsm: &Lsm, inputs: ArrayView2<f64>, dir: &Path) -> Result<Exported
     let meta = serde_json::json!({
         "exported_by": format!("resbench {} export-lsm", env!("CARGO_PKG_VERSION")),
         "args": {
-            "seed": lsm.seed,
+            "seed": lsm.seed(),
             "threads": 1,
             "resolution": H,
             "stim_interval": p.stim_interval_ms,

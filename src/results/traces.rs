@@ -14,12 +14,23 @@ use ndarray::Array2;
 
 use crate::data::channels::{LEGS, N_LEGS};
 use crate::error::{Error, Result};
+use crate::scenario::Scenario;
+
+use super::Part;
+
+/// File name of the spike trace (Figs. 6, 7) inside `<out>/traces/`.
+pub const SPIKES: &str = "spikes.csv";
+
+/// Trace file name of a figure trial: `<model>_<terrain>_<scenario>.csv`.
+pub fn trace_name(model: &str, terrain: &str, scenario: &Scenario) -> String {
+    format!("{model}_{terrain}_{}.csv", scenario.name())
+}
 
 /// One trial's series.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trace {
     pub t_s: Vec<f64>,
-    pub part: Vec<String>,
+    pub part: Vec<Part>,
     pub faulty: Vec<bool>,
     /// n × 4 scaled targets.
     pub target: Array2<f64>,
@@ -36,7 +47,7 @@ fn header() -> String {
 
 impl Trace {
     /// Indices of the samples of one part.
-    pub fn indices(&self, part: &str) -> Vec<usize> {
+    pub fn indices(&self, part: Part) -> Vec<usize> {
         (0..self.t_s.len()).filter(|&i| self.part[i] == part).collect()
     }
 
@@ -45,7 +56,7 @@ impl Trace {
         let mut s = header();
         s.push('\n');
         for i in 0..self.t_s.len() {
-            s.push_str(&format!("{i},{},{},{}", self.t_s[i], self.part[i], self.faulty[i] as u8));
+            s.push_str(&format!("{i},{},{},{}", self.t_s[i], self.part[i].as_str(), self.faulty[i] as u8));
             for l in 0..N_LEGS {
                 s.push_str(&format!(",{}", self.target[[i, l]]));
             }
@@ -81,7 +92,9 @@ impl Trace {
             }
             let num = |s: &str| s.parse::<f64>().map_err(|_| bad());
             tr.t_s.push(num(f[1])?);
-            tr.part.push(f[2].to_string());
+            tr.part.push(Part::parse(f[2]).ok_or_else(|| {
+                Error::data(path, format!("row {}: part `{}` is not one of washout, train, val, test", i + 2, f[2]))
+            })?);
             tr.faulty.push(f[3] == "1");
             for c in 0..N_LEGS {
                 tr.target[[i, c]] = num(f[4 + c])?;

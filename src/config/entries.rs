@@ -1,0 +1,58 @@
+//! Config entries shared by the sections: datasets, models, and a model configuration to run
+//! (a model with a readout ridge), plus the error helpers every section uses.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::error::Error;
+use crate::reservoir::ParamMap;
+
+/// One terrain's dataset.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DatasetConfig {
+    /// Terrain name used in tables (`flat`, `downhill`, `uphill`).
+    pub name: String,
+    /// CSV in the dataset schema.
+    pub path: PathBuf,
+}
+
+/// One model: `{ name = "lsm_paper", kind = "lsm", params = { … } }`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelConfig {
+    /// Name in tables and figures (unique).
+    pub name: String,
+    /// Registry name (`resbench list`) or a kind added through the harness API.
+    pub kind: String,
+    /// Hyperparameters handed to the builder (validated by the model itself).
+    #[serde(default)]
+    pub params: ParamMap,
+}
+
+impl ModelConfig {
+    /// This model at a readout ridge.
+    pub fn at_ridge(&self, ridge: f64) -> ModelRun {
+        ModelRun { name: self.name.clone(), kind: self.kind.clone(), params: self.params.clone(), ridge }
+    }
+}
+
+/// A model configuration to run: name, kind, params and readout ridge.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelRun {
+    pub name: String,
+    pub kind: String,
+    pub params: ParamMap,
+    pub ridge: f64,
+}
+
+/// A config error naming the file, the key, the value and what was expected.
+pub fn bad(file: &Path, key: &str, value: impl std::fmt::Display, expected: &str) -> Error {
+    Error::Config { file: file.to_path_buf(), msg: format!("key `{key}` = {value}: expected {expected}") }
+}
+
+/// Letters, digits, `_` or `-` only.
+pub fn is_word(s: &str) -> bool {
+    s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}

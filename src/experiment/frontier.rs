@@ -1,0 +1,99 @@
+//! The frontier stages of the harness: ask the (pure) search of `crate::selection::frontier`
+//! what is pending, run those trials, and ask again, rung by rung; then the winners and the
+//! references on test with `test_seeds` seeds.
+//!
+//! Every trial goes through the runner (`runner::run`), so it is appended to the results store,
+//! skipped when already there (resumable), computed in parallel and deterministic whatever the
+//! thread count.
+
+use std::path::Path;
+
+use crate::config::{Config, ModelRun};
+use crate::error::{Error, Result};
+use crate::reservoir::Kinds;
+use crate::results::store::{self, RESULTS};
+use crate::scenario::Scenario;
+use crate::selection::frontier::{references, trajectories, Search};
+
+use super::plan::{self, Terrain, Trial};
+use super::runner::{self, RunStats};
+
+/// What the frontier run did.
+#[derive(Debug, Clone, Default)]
+pub struct FrontierRun {
+    /// Search and reference-ridge trials (validation tail).
+    pub search: RunStats,
+    /// Test trials of the winners and references.
+    pub test: RunStats,
+    /// Datasets skipped because their file is missing.
+    pub skipped: Vec<String>,
+}
+
+fn add(a: &mut RunStats, b: RunStats) {
+    a.planned += b.planned;
+    a.skipped += b.skipped;
+    a.ran += b.ran;
+}
+
+/// Run the frontier of `config` on `terrains` (the frontier datasets that exist): every search
+/// (or only `(model, budget)`), the references (unless `only`), then the test runs.
+pub fn run(config: &Config, kinds: &Kinds, terrains: &[Terrain], out: &Path, only: Option<(&str, usize)>) -> Result<FrontierRun> {
+    let mut done = FrontierRun::default();
+    let Some(fr) = &config.frontier else { return Ok(done) };
+    let wanted = |s: &Search| only.is_none_or(|(m, b)| s.model == m && s.budget == b);
+    let clean = |m: &ModelRun, ti: usize, seed: u64, val: bool| -> Result<Trial> {
+        let sp = plan::split(config, terrains[ti].data.len(), val)?;
+        Ok(plan::trial(m, terrains, ti, Scenario::Clean, false, seed, sp, None))
+    };
+    let ti_of = |name: &str| terrains.iter().position(|t| t.name == name);
+    for _ in 0..fr.rungs + 2 {
+        let rows = store::read(&out.join(RESULTS))?;
+        let mut trials = vec![];
+        for s in trajectories(config, kinds, &rows)?.iter().filter(|s| wanted(s)) {
+            let (Some(ti), Some((cands, seeds))) = (ti_of(&s.dataset), &s.pending) else { continue };
+            for c in cands {
+                for seed in 1..=*seeds {
+                    trials.push(clean(c, ti, seed, true)?);
+                }
+            }
+        }
+        if only.is_none() {
+            for r in references(config, &rows) {
+                let Some(ti) = ti_of(&r.dataset) else { continue };
+                for c in &r.pending {
+                    for seed in 1..=config.protocol.selection_seeds {
+                        trials.push(clean(c, ti, seed, true)?);
+                    }
+                }
+            }
+        }
+        if trials.is_empty() {
+            break;
+        }
+        add(&mut done.search, runner::run(&trials, kinds, terrains, out, "search")?);
+    }
+    let rows = store::read(&out.join(RESULTS))?;
+    let mut finals: Vec<(ModelRun, usize)> = vec![];
+    for s in trajectories(config, kinds, &rows)?.iter().filter(|s| wanted(s)) {
+        if let (Some(ti), Some((w, _))) = (ti_of(&s.dataset), &s.winner) {
+            finals.push((w.clone(), ti));
+        } else if ti_of(&s.dataset).is_some() {
+            return Err(Error::numerical("frontier search", format!("`{}` at budget {} on `{}` did not finish", s.model, s.budget, s.dataset)));
+        }
+    }
+    if only.is_none() {
+        for r in references(config, &rows) {
+            if let (Some(ti), Some((m, _))) = (ti_of(&r.dataset), &r.chosen) {
+                finals.push((m.clone(), ti));
+            }
+        }
+    }
+    let mut trials = vec![];
+    for (m, ti) in &finals {
+        for seed in 1..=fr.test_seeds {
+            trials.push(clean(m, *ti, seed, false)?);
+        }
+    }
+    done.test = runner::run(&trials, kinds, terrains, out, "frontier")?;
+    Ok(done)
+}

@@ -1,0 +1,13 @@
+//! NEST tooling: comparing this crate's spiking engine with NEST 3.10 on the same network.
+//!
+//! * [`export`]: write a built LSM, one run's inputs and its Poisson noise as a network directory
+//!   (the format of `tests/fixtures/nest-replay-n200/`, see its README), for
+//!   `scripts/peers/nest_lsm.py` to run in NEST (`resbench export-lsm`);
+//! * [`replay`]: load such a directory, re-run it on `crate::snn` with the LSM's stimulus
+//!   protocol (`crate::reservoir::lsm::stimulus`), and compare spikes, membrane traces, states and
+//!   final synapse states with NEST's outputs (`resbench replay`).
+//!
+//! Nothing in the experiment pipeline depends on this module.
+
+pub mod export;
+pub mod replay;
