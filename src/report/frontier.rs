@@ -177,7 +177,7 @@ fn find<'a>(f: &'a Frontier, dataset: &str, role: Role, kind: &str, budget: Opti
     f.points.iter().find(|p| p.dataset == dataset && p.role == role && p.kind == kind && budget.is_none_or(|b| p.budget == b))
 }
 
-fn reference(f: &Frontier, dataset: &str, role: Role) -> Option<&Point> {
+fn reference<'a>(f: &'a Frontier, dataset: &str, role: Role) -> Option<&'a Point> {
     f.points.iter().find(|p| p.dataset == dataset && p.role == role)
 }
 

@@ -17,7 +17,7 @@
 //! | state_tau_ms | logU[5, 100] ms; state_window_ms ~ U[10, 180] ms (whole ms) |
 //! | readout_inh | true or false |
 
-use crate::reservoir::space::{Sampler, SearchSpace};
+use crate::reservoir::space::{sig3, Sampler, SearchSpace};
 
 /// The LSM's search space.
 pub const SPACE: SearchSpace = SearchSpace { budget: "LSM: n_exc + n_inh = budget", sample };
