@@ -56,9 +56,9 @@ impl Default for Options {
 impl Options {
     /// Range checks; errors name the option.
     pub fn validate(&self) -> Result<()> {
-        crate::reservoir::params::check::count("samples", self.samples, 100, 10_000_000)?;
-        crate::reservoir::params::check::count("max_lag", self.max_lag, 0, 10_000)?;
-        crate::reservoir::params::check::in_range("gr_noise", self.gr_noise, 0.0, 1.0)
+        crate::validate::count("samples", self.samples, 100, 10_000_000)?;
+        crate::validate::count("max_lag", self.max_lag, 0, 10_000)?;
+        crate::validate::in_range("gr_noise", self.gr_noise, 0.0, 1.0)
     }
 }
 

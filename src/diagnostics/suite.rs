@@ -12,8 +12,10 @@ use std::path::{Path, PathBuf};
 
 use super::{diagnose, Diagnosis, Options};
 use crate::error::{Error, Result};
-use crate::experiment::plan::{canonical_params, ModelRun};
-use crate::experiment::{Config, Kinds};
+use crate::config::ModelRun;
+use crate::results::canonical_params;
+use crate::config::Config;
+use crate::reservoir::Kinds;
 
 /// File name inside the output directory.
 pub const FILE: &str = "diagnostics.csv";
@@ -76,7 +78,7 @@ pub fn write(config: &Config, kinds: &Kinds, selected: &[ModelRun], out: &Path) 
     let opts = Options::default();
     let mut text = format!("{HEADER}\n");
     for m in models(config, selected) {
-        let model = kinds.build(&m.kind, &m.params, seed)?;
+        let model = kinds.build(&m.kind, &m.params, crate::data::channels::N_TORQUES, seed)?;
         let d = diagnose(model.as_ref(), &opts, seed).map_err(|e| Error::numerical(&format!("diagnostics of `{}`", m.name), e.to_string()))?;
         text.push_str(&row(&m, seed, model.neurons(), model.state_dim(), &d));
         text.push('\n');

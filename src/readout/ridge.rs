@@ -61,7 +61,7 @@ fn row_major(x: ArrayView2<f64>) -> Vec<f64> {
 impl Ridge {
     /// Validate the hyperparameters.
     pub fn validate(&self) -> Result<()> {
-        crate::reservoir::params::check::non_negative("ridge", self.ridge)
+        crate::validate::non_negative("ridge", self.ridge)
     }
 
     /// Fit on states (n × p) and targets (n × outputs).

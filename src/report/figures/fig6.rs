@@ -1,5 +1,6 @@
 //! Fig. 6: spike-rate map of the excitatory neurons: rate (Hz) of each E neuron in each readout
-//! window over the first seconds of the run, from `traces/spikes.csv` (the LSM's spike hook).
+//! window over the first seconds of the run, from `traces/spikes.csv` (the figure model's
+//! recorded run, `Reservoir::record_spikes`).
 //! Neuron indices and window numbers are integers: neuron i's row spans [i, i + 1] and its tick
 //! sits in the middle of the row.
 
@@ -10,7 +11,7 @@ use plotters::style::colors::colormaps::ViridisRGB;
 
 use crate::error::Result;
 use crate::report::plot::{integer_ticks, placeholder, svg, DESC_SIZE, FONT, LABEL_SIZE};
-use crate::report::spikes::SpikeTrace;
+use crate::results::spikes::SpikeTrace;
 
 /// Readout windows shown.
 pub const WINDOWS: usize = 100;
@@ -35,7 +36,7 @@ pub fn draw(trace: Option<&SpikeTrace>, path: &Path) -> Result<()> {
         return placeholder(
             path,
             "Fig. 6: E-neuron rate map",
-            "no spike trace (traces/spikes.csv): the figure model does not spike, or the harness\nhas no spike hook (Harness::with_spike_hook).",
+            "no spike trace (traces/spikes.csv): the figure model does not spike\n(Reservoir::spiking), or `resbench reproduce` has not run yet.",
         );
     };
     let r = rates(tr);
