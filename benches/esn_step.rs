@@ -76,7 +76,7 @@ fn matvec_100(c: &mut Criterion) {
             black_box(&y);
         })
     });
-    let k = Kernel::detect();
+    let k = Kernel::chosen().unwrap();
     let dense = Matrix::from_dense(a.view(), Storage::Dense);
     g.bench_function(format!("resbench_dense_{k:?}"), |b| {
         b.iter(|| {
@@ -134,6 +134,24 @@ fn sweep(c: &mut Criterion) {
     g.finish();
 }
 
+/// One streamed sample of the default ESN (stepper, no readout): the per-sample cost on a robot.
+fn stream_one(c: &mut Criterion) {
+    let esn = Esn::new(&EsnParams::default(), 12, 1).unwrap();
+    let u = uniform(1000, 12, 7);
+    let mut st = esn.start().unwrap();
+    let mut out = vec![0.0; esn.state_dim()];
+    let mut t = 0;
+    let mut g = c.benchmark_group("esn_stream");
+    g.bench_function("default_one_sample", |b| {
+        b.iter(|| {
+            st.step(black_box(u.row(t % 1000).as_slice().unwrap()), &mut out).unwrap();
+            t += 1;
+            black_box(&out);
+        })
+    });
+    g.finish();
+}
+
 fn tdl(c: &mut Criterion) {
     let steps = 5000;
     let u = uniform(steps, 12, 6);
@@ -147,6 +165,6 @@ fn tdl(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = common::criterion();
-    targets = esn_100, matvec_100, sweep, tdl
+    targets = esn_100, matvec_100, sweep, stream_one, tdl
 }
 criterion_main!(benches);

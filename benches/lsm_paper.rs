@@ -44,6 +44,22 @@ fn bench(c: &mut Criterion) {
         g.bench_function(format!("liquid_{}_patterns_{}", ne + ni, n), |b| b.iter(|| m.run(x.view()).unwrap()));
     }
     g.finish();
+
+    // One streamed 60 ms sample of the paper LSM (600 steps of 0.1 ms: 50 ms stimulus + gap).
+    let m = Lsm::new(LsmParams::default(), 1).unwrap();
+    let x = inputs(1000);
+    let mut st = m.start().unwrap();
+    let mut out = vec![0.0; m.state_dim()];
+    let mut t = 0;
+    let mut g = c.benchmark_group("lsm_stream");
+    g.bench_function("paper_one_sample", |b| {
+        b.iter(|| {
+            st.step(x.row(t % 1000).as_slice().unwrap(), &mut out).unwrap();
+            t += 1;
+            std::hint::black_box(&out);
+        })
+    });
+    g.finish();
 }
 
 criterion_group! {

@@ -30,6 +30,7 @@ pub mod report;
 pub mod reservoir;
 pub mod scenario;
 pub mod seed;
+pub mod simd;
 pub mod sim;
 pub mod snn;
 

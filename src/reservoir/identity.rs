@@ -3,6 +3,7 @@
 
 use ndarray::ArrayView2;
 
+use super::stream::{check_step, Stepper};
 use super::{check_inputs, params, ModelSpec, Ops, ParamMap, Reservoir, Run};
 use crate::data::channels::N_TORQUES;
 use crate::data::encoding::Encoding;
@@ -60,5 +61,35 @@ impl Reservoir for Identity {
     fn run(&self, inputs: ArrayView2<f64>) -> Result<Run> {
         check_inputs(self, inputs)?;
         Ok(Run { states: inputs.to_owned(), ops: Ops::default() })
+    }
+    fn start(&self) -> Result<Box<dyn Stepper + '_>> {
+        Ok(Box::new(IdentityStepper { dim: self.input_dim, samples: 0 }))
+    }
+}
+
+/// The identity's stepper: the state is the input row.
+struct IdentityStepper {
+    dim: usize,
+    samples: u64,
+}
+
+impl Stepper for IdentityStepper {
+    fn input_dim(&self) -> usize {
+        self.dim
+    }
+    fn state_dim(&self) -> usize {
+        self.dim
+    }
+    fn samples(&self) -> u64 {
+        self.samples
+    }
+    fn ops(&self) -> Ops {
+        Ops::default()
+    }
+    fn step(&mut self, input: &[f64], state: &mut [f64]) -> Result<()> {
+        check_step("identity", self.samples, input, self.dim, state, self.dim)?;
+        state.copy_from_slice(input);
+        self.samples += 1;
+        Ok(())
     }
 }

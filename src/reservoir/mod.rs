@@ -8,12 +8,17 @@
 //!
 //! Adding a variant: one file here with `XParams` (serde, `deny_unknown_fields`, defaults,
 //! `validate`) and a type implementing [`Reservoir`], plus one line in [`registry::REGISTRY`].
+//!
+//! Besides the batch `run`, every registered model can be stepped one sample at a time
+//! ([`Reservoir::start`] → [`stream::Stepper`]) with the same states bit for bit; see
+//! [`stream`] for that contract.
 
 pub mod esn;
 pub mod identity;
 pub mod lsm;
 pub mod params;
 pub mod registry;
+pub mod stream;
 pub mod tdl;
 
 use ndarray::{Array2, ArrayView2};
@@ -23,6 +28,7 @@ use crate::error::Result;
 
 pub use params::ParamMap;
 pub use registry::{build, find, ModelSpec, REGISTRY};
+pub use stream::Stepper;
 
 /// Work done by one run, for the efficiency table.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -73,6 +79,16 @@ pub trait Reservoir: Send + Sync {
     /// Map an encoded input sequence (n × input_dim) to states (n × state_dim), starting from a
     /// fresh internal state: same inputs and seed → same states, bit for bit.
     fn run(&self, inputs: ArrayView2<f64>) -> Result<Run>;
+    /// A stepper at the fresh start of `run`: stepping the rows of `inputs` one at a time
+    /// gives `run(inputs).states` bit for bit ([`stream`] has the contract). Every registered
+    /// model has one; the default (for models defined elsewhere that have none) is an error.
+    fn start(&self) -> Result<Box<dyn Stepper + '_>> {
+        Err(crate::error::Error::param(
+            "model",
+            self.name(),
+            "a model that implements `Reservoir::start` (streaming, one sample at a time)",
+        ))
+    }
 }
 
 /// Check an input matrix against a reservoir's input dimension.

@@ -13,6 +13,7 @@
 
 use ndarray::{s, Array2, ArrayView2};
 
+use super::stream::{check_step, Stepper};
 use super::{check_inputs, params, ModelSpec, Ops, ParamMap, Reservoir, Run};
 use crate::data::channels::N_TORQUES;
 use crate::data::encoding::Encoding;
@@ -106,6 +107,51 @@ impl Reservoir for Tdl {
             }
         }
         Ok(Run { states, ops: Ops::default() })
+    }
+    fn start(&self) -> Result<Box<dyn Stepper + '_>> {
+        let d = self.input_dim;
+        Ok(Box::new(TdlStepper { d, lags: self.lags, ring: vec![0.0; d * (self.lags + 1)], samples: 0 }))
+    }
+}
+
+/// The delay line's stepper: the last L + 1 rows in a ring, row t in slot t mod (L + 1); the
+/// first row fills every slot (the padding with u(0) of the batch form).
+struct TdlStepper {
+    d: usize,
+    lags: usize,
+    ring: Vec<f64>,
+    samples: u64,
+}
+
+impl Stepper for TdlStepper {
+    fn input_dim(&self) -> usize {
+        self.d
+    }
+    fn state_dim(&self) -> usize {
+        self.d * (self.lags + 1)
+    }
+    fn samples(&self) -> u64 {
+        self.samples
+    }
+    fn ops(&self) -> Ops {
+        Ops::default()
+    }
+    fn step(&mut self, input: &[f64], state: &mut [f64]) -> Result<()> {
+        let (d, slots) = (self.d, self.lags + 1);
+        check_step("tdl", self.samples, input, d, state, d * slots)?;
+        let t = (self.samples % slots as u64) as usize;
+        if self.samples == 0 {
+            self.ring.chunks_exact_mut(d).for_each(|slot| slot.copy_from_slice(input));
+        } else {
+            self.ring[t * d..(t + 1) * d].copy_from_slice(input);
+        }
+        // Block k holds u(t − k), in slot (t − k) mod (L + 1).
+        for (k, block) in state.chunks_exact_mut(d).enumerate() {
+            let slot = (t + slots - k % slots) % slots;
+            block.copy_from_slice(&self.ring[slot * d..(slot + 1) * d]);
+        }
+        self.samples += 1;
+        Ok(())
     }
 }
 

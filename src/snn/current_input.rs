@@ -16,22 +16,36 @@
 //! insertion index ascending). Between changes I_t is constant, so instead of one event per
 //! connection and step we keep I_t in `cur[t]` and recompute it (from 0.0, in that order) only in
 //! the steps where one of its connections changes. The next change step is one compare per step.
+//!
+//! The changes come from a fixed list of generators known before the run ([`CurrentInput::new`],
+//! the batch protocol), or are fed while the run goes on ([`CurrentInput::fed`] and
+//! [`CurrentInput::feed`], the streaming protocol: the changes of one input sample are fed just
+//! before the steps that need them). Both keep, per connection, its next change in one heap and
+//! apply it identically, so both give the same currents step for step.
 
 use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+use std::collections::{BinaryHeap, VecDeque};
 
 use super::network::CurrentConn;
 use super::step_current::StepCurrent;
+
+/// Where the amplitude changes come from.
+#[derive(Debug, Clone)]
+enum Source<'a> {
+    /// Known generators; the next amplitude index j of each connection.
+    Fixed { gens: &'a [StepCurrent], next_j: Vec<usize> },
+    /// Fed during the run: per connection, its pending (step s_j + D_c, value), earliest first;
+    /// per generator, its connections.
+    Fed { pending: Vec<VecDeque<(u64, f64)>>, by_gen: Vec<Vec<u32>> },
+}
 
 /// Run-time state of the current inputs (created inside a run).
 #[derive(Debug, Clone)]
 pub struct CurrentInput<'a> {
     conns: &'a [CurrentConn],
-    gens: &'a [StepCurrent],
+    source: Source<'a>,
     /// Present amplitude a_c of each connection.
     amp: Vec<f64>,
-    /// Next amplitude index j of each connection.
-    next_j: Vec<usize>,
     /// Connections grouped by target, each group in summation order.
     by_target: Vec<u32>,
     /// For each connection, the range of its target's group in `by_target`.
@@ -45,6 +59,61 @@ pub struct CurrentInput<'a> {
 impl<'a> CurrentInput<'a> {
     /// For the current connections `conns` (generator indices into `gens`, already checked).
     pub fn new(conns: &'a [CurrentConn], gens: &'a [StepCurrent]) -> Self {
+        let mut ci = Self::empty(conns, Source::Fixed { gens, next_j: vec![0; conns.len()] });
+        for (c, cc) in conns.iter().enumerate() {
+            if let Some(&s) = gens[cc.gen as usize].stamps().first() {
+                ci.heap.push(Reverse((s + cc.delay as u64, c as u32)));
+            }
+        }
+        ci.next = ci.heap.peek().map_or(u64::MAX, |r| r.0 .0);
+        ci
+    }
+
+    /// For `conns` from `n_gens` generators whose changes are given later with [`Self::feed`].
+    /// Queues for `per_conn` pending changes per connection are reserved (more grow them).
+    pub fn fed(conns: &'a [CurrentConn], n_gens: usize, per_conn: usize) -> Self {
+        let mut by_gen = vec![Vec::new(); n_gens];
+        for (c, cc) in conns.iter().enumerate() {
+            by_gen[cc.gen as usize].push(c as u32);
+        }
+        let pending = (0..conns.len()).map(|_| VecDeque::with_capacity(per_conn)).collect();
+        Self::empty(conns, Source::Fed { pending, by_gen })
+    }
+
+    /// Generator `gen` switches to `value` at stamp `stamp` (NEST's amplitude time stamp·h).
+    /// Changes of one generator must come with increasing stamps, and before the run reaches
+    /// step `stamp + D` of any of its connections; both are checked (the error names them).
+    pub fn feed(&mut self, gen: usize, stamp: u64, value: f64, now: u64) -> crate::error::Result<()> {
+        use crate::error::Error;
+        let Source::Fed { pending, by_gen } = &mut self.source else {
+            return Err(Error::param("current input", "a fixed generator list", "a fed current input"));
+        };
+        let Some(conns) = by_gen.get(gen) else {
+            return Err(Error::param("generator", gen, &format!("an index < {}", by_gen.len())));
+        };
+        for &c in conns {
+            let at = stamp + self.conns[c as usize].delay as u64;
+            if at < now || pending[c as usize].back().is_some_and(|&(last, _)| at <= last) {
+                return Err(Error::param(
+                    "generator change",
+                    format!("stamp {stamp} of generator {gen} (used from step {at})"),
+                    &format!("a stamp after the generator's previous change, used no earlier than the next step {now}"),
+                ));
+            }
+        }
+        for &c in conns {
+            let at = stamp + self.conns[c as usize].delay as u64;
+            let q = &mut pending[c as usize];
+            if q.is_empty() {
+                self.heap.push(Reverse((at, c)));
+            }
+            q.push_back((at, value));
+        }
+        self.next = self.heap.peek().map_or(u64::MAX, |r| r.0 .0);
+        Ok(())
+    }
+
+    fn empty(conns: &'a [CurrentConn], source: Source<'a>) -> Self {
         let mut order: Vec<u32> = (0..conns.len() as u32).collect();
         order.sort_by_key(|&c| {
             let cc = &conns[c as usize];
@@ -63,14 +132,8 @@ impl<'a> CurrentInput<'a> {
             }
             lo = hi;
         }
-        let mut heap = BinaryHeap::with_capacity(conns.len() + 1);
-        for (c, cc) in conns.iter().enumerate() {
-            if let Some(&s) = gens[cc.gen as usize].stamps().first() {
-                heap.push(Reverse((s + cc.delay as u64, c as u32)));
-            }
-        }
-        let next = heap.peek().map_or(u64::MAX, |r| r.0 .0);
-        CurrentInput { conns, gens, amp: vec![0.0; conns.len()], next_j: vec![0; conns.len()], by_target: order, group, heap, next }
+        let heap = BinaryHeap::with_capacity(conns.len() + 1);
+        CurrentInput { conns, source, amp: vec![0.0; conns.len()], by_target: order, group, heap, next: u64::MAX }
     }
 
     /// Apply every change of step `m` (call when `m == self.next`, before the neuron update).
@@ -82,12 +145,23 @@ impl<'a> CurrentInput<'a> {
             self.heap.pop();
             let c = c as usize;
             let cc = self.conns[c];
-            let g = &self.gens[cc.gen as usize];
-            let j = self.next_j[c];
-            self.amp[c] = g.values()[j];
-            self.next_j[c] = j + 1;
-            if let Some(&s2) = g.stamps().get(j + 1) {
-                self.heap.push(Reverse((s2 + cc.delay as u64, c as u32)));
+            match &mut self.source {
+                Source::Fixed { gens, next_j } => {
+                    let g = &gens[cc.gen as usize];
+                    let j = next_j[c];
+                    self.amp[c] = g.values()[j];
+                    next_j[c] = j + 1;
+                    if let Some(&s2) = g.stamps().get(j + 1) {
+                        self.heap.push(Reverse((s2 + cc.delay as u64, c as u32)));
+                    }
+                }
+                Source::Fed { pending, .. } => {
+                    let (_, value) = pending[c].pop_front().expect("a heap entry has its pending change");
+                    self.amp[c] = value;
+                    if let Some(&(s2, _)) = pending[c].front() {
+                        self.heap.push(Reverse((s2, c as u32)));
+                    }
+                }
             }
             // Recompute the target's sum (idempotent, so several changes in one step are fine).
             let (lo, hi) = self.group[c];
@@ -158,5 +232,37 @@ mod tests {
         }
         assert_eq!(ci.next, u64::MAX);
         assert_eq!(want[40][1], 1.0, "the test exercises the summation order");
+
+        // Fed change by change, each just before the first step that uses it (the streaming
+        // protocol): the same currents, step for step.
+        let mut fed = CurrentInput::fed(&conns, gens.len(), 2);
+        let mut changes: Vec<(u64, usize, f64)> = gens
+            .iter()
+            .enumerate()
+            .flat_map(|(g, sc)| sc.stamps().iter().zip(sc.values()).map(move |(&s, &v)| (s, g, v)))
+            .collect();
+        changes.sort_by_key(|c| (c.0, c.1));
+        let d_min = conns.iter().map(|c| c.delay as u64).min().unwrap();
+        let mut cur = vec![0.0; n];
+        let mut next_change = 0;
+        for (m, w) in want.iter().enumerate() {
+            let m = m as u64;
+            while next_change < changes.len() && changes[next_change].0 + d_min <= m {
+                let (s, g, v) = changes[next_change];
+                fed.feed(g, s, v, m).unwrap();
+                next_change += 1;
+            }
+            if m == fed.next {
+                fed.apply(m, &mut cur);
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&cur), bits(w), "fed, step {m}");
+        }
+        // A change fed too late (its first step has passed) or out of order is refused.
+        assert!(fed.feed(0, 10, 1.0, 60).is_err());
+        let mut fed = CurrentInput::fed(&conns, gens.len(), 2);
+        fed.feed(1, 20, 1.0, 0).unwrap();
+        assert!(fed.feed(1, 20, 2.0, 0).is_err());
+        assert!(fed.feed(7, 30, 1.0, 0).is_err(), "no generator 7");
     }
 }

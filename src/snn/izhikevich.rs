@@ -85,31 +85,14 @@ impl IzhParams {
     }
 }
 
-/// One Euler step of one neuron. `s`: spike input of this step (mV); `i`: current stored in the
-/// previous step. Returns true on a spike (V and U already reset).
+/// One Euler step of one neuron: the one formula of this module, used by every variant of the
+/// neuron pass ([`step_all`], [`step_all_scalar`]). `s`: spike input of this step (mV); `i`:
+/// current stored in the previous step. Returns true on a spike (V and U already reset).
+///
+/// Written with selects instead of branches (the same operations as the branching form, the
+/// same bits), so that the neuron loop can be vectorised.
 #[inline(always)]
 pub fn step(p: &IzhParams, h: f64, v: &mut f64, u: &mut f64, i: f64, s: f64) -> bool {
-    let v_old = *v;
-    let u_old = *u;
-    let mut v_new = v_old + (h * (((((0.04 * v_old) * v_old + 5.0 * v_old) + 140.0) - u_old) + i + p.i_e) + s);
-    let mut u_new = u_old + (h * p.a) * (p.b * v_old - u_old);
-    if v_new < p.v_min {
-        v_new = p.v_min;
-    }
-    let spike = v_new >= p.v_th;
-    if spike {
-        v_new = p.c;
-        u_new += p.d;
-    }
-    *v = v_new;
-    *u = u_new;
-    spike
-}
-
-/// [`step`] written with selects instead of branches (same operations, same bits), so the
-/// neuron loop can be vectorised.
-#[inline(always)]
-pub fn step_select(p: &IzhParams, h: f64, v: &mut f64, u: &mut f64, i: f64, s: f64) -> bool {
     let v_old = *v;
     let u_old = *u;
     let v_new = v_old + (h * (((((0.04 * v_old) * v_old + 5.0 * v_old) + 140.0) - u_old) + i + p.i_e) + s);
@@ -119,6 +102,12 @@ pub fn step_select(p: &IzhParams, h: f64, v: &mut f64, u: &mut f64, i: f64, s: f
     *v = if spike { p.c } else { v_new };
     *u = if spike { u_new + p.d } else { u_new };
     spike
+}
+
+/// [`step`] behind a call the loop vectoriser cannot look through (the scalar variant).
+#[inline(never)]
+fn step_outlined(p: &IzhParams, h: f64, v: &mut f64, u: &mut f64, i: f64, s: f64) -> bool {
+    step(p, h, v, u, i, s)
 }
 
 /// Neurons per block of the vectorised pass: the simulator pads its neuron arrays to a multiple
@@ -131,14 +120,27 @@ pub const LANES: usize = 8;
 /// [`LANES`], so that the vector loop has no remainder).
 ///
 /// A branch-free loop over zipped slices (no bounds checks), which the loop vectoriser turns into
-/// vector code of the width the caller is compiled for (see [`super::sim`]). Every lane keeps
+/// vector code of the width the caller is compiled for (see [`super::engine`]). Every lane keeps
 /// [`step`]'s IEEE operations and their order (Rust never contracts to FMA nor reassociates),
 /// so the results are bit-identical to [`step`] at any width.
 #[inline(always)]
 pub fn step_all(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
     let mut any = false;
     for ((((v, u), &i), s), f) in v.iter_mut().zip(u.iter_mut()).zip(i).zip(s.iter_mut()).zip(fired.iter_mut()) {
-        let spike = step_select(p, h, v, u, i, *s);
+        let spike = step(p, h, v, u, i, *s);
+        *s = 0.0;
+        *f = spike as u8;
+        any |= spike;
+    }
+    any
+}
+
+/// [`step_all`] one neuron at a time (no packed arithmetic): the `scalar` level of
+/// [`crate::simd`].
+pub fn step_all_scalar(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
+    let mut any = false;
+    for ((((v, u), &i), s), f) in v.iter_mut().zip(u.iter_mut()).zip(i).zip(s.iter_mut()).zip(fired.iter_mut()) {
+        let spike = step_outlined(p, h, v, u, i, *s);
         *s = 0.0;
         *f = spike as u8;
         any |= spike;
@@ -170,6 +172,40 @@ mod tests {
         assert!(step(&p, 0.1, &mut v, &mut u, 0.0, 200.0));
         assert_eq!(v, -65.0);
         assert!((u - (-13.0 + 2.0)).abs() < 1e-3);
+    }
+
+    /// The vectorised and the scalar pass give [`step`]'s bits neuron by neuron, across spikes,
+    /// the floor and the reset.
+    #[test]
+    fn neuron_passes_match_step() {
+        let p = IzhParams { v_min: -90.0, ..IzhParams::default() };
+        let n = 21;
+        let mut v: Vec<f64> = (0..n).map(|k| -100.0 + 7.0 * k as f64).collect();
+        let mut u: Vec<f64> = (0..n).map(|k| -13.0 + 0.5 * k as f64).collect();
+        let (mut v2, mut u2) = (v.clone(), u.clone());
+        let (mut v3, mut u3) = (v.clone(), u.clone());
+        let i: Vec<f64> = (0..n).map(|k| (k % 5) as f64 * 3.0).collect();
+        let mut any_spike = false;
+        for round in 0..200 {
+            let s_in: Vec<f64> = (0..n).map(|k| if (k + round) % 7 == 0 { 40.0 } else if (k + round) % 11 == 0 { -80.0 } else { 0.0 }).collect();
+            let (mut s2, mut s3) = (s_in.clone(), s_in.clone());
+            let (mut f2, mut f3) = (vec![0u8; n], vec![0u8; n]);
+            let a2 = step_all(&p, 0.1, &mut v2, &mut u2, &i, &mut s2, &mut f2);
+            let a3 = step_all_scalar(&p, 0.1, &mut v3, &mut u3, &i, &mut s3, &mut f3);
+            let mut any = false;
+            for k in 0..n {
+                let f = step(&p, 0.1, &mut v[k], &mut u[k], i[k], s_in[k]);
+                assert_eq!((f as u8, f as u8), (f2[k], f3[k]), "round {round}, neuron {k}");
+                any |= f;
+            }
+            assert_eq!((a2, a3), (any, any));
+            assert!(s2.iter().chain(&s3).all(|x| *x == 0.0), "spike slots are cleared");
+            any_spike |= any;
+            let bits = |x: &[f64]| x.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
+            assert_eq!((bits(&v2), bits(&u2)), (bits(&v), bits(&u)));
+            assert_eq!((bits(&v3), bits(&u3)), (bits(&v), bits(&u)));
+        }
+        assert!(any_spike && v.iter().any(|x| *x == -90.0), "the test exercises spikes and the floor");
     }
 
     #[test]

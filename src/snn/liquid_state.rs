@@ -9,6 +9,13 @@
 //! * **last spike** (paper eq. 5): x_{k,i} = exp(−((R_k − s*)·h)/τ) with s* ≤ R_k the neuron's
 //!   last spike stamp (t_spike ∈ [0, t]), 0 if it has not fired yet.
 
+//!
+//! A row is complete at the end of step R_k − 1 (its last spike stamp is R_k); it is then
+//! emitted: stored in `window_sum`/`last_spike` ([`LiquidState::new`], a batch run of n
+//! patterns) or left in [`LiquidState::row`] ([`LiquidState::streaming`], one row at a time,
+//! for ever). Until then the window sums of the rows still open are kept in a small ring of
+//! W/interval + 2 rows, so both forms add the same terms in the same order: the same bits.
+
 use super::sim::Observer;
 use super::time::H;
 
@@ -19,14 +26,22 @@ pub struct LiquidState {
     cols: usize,
     first: u64,
     interval: u64,
+    /// Readouts to emit (usize::MAX when streaming).
     n: usize,
     window: u64,
     table: Vec<f64>,
     last_table_tau: f64,
-    /// Window-sum states, n × cols row-major.
+    /// Window sums of the open rows: row k in slot k mod `slots`.
+    open: Vec<f64>,
+    slots: usize,
+    /// Whether emitted rows are stored (batch) or only the latest is kept (streaming).
+    store: bool,
+    /// Window-sum states, n × cols row-major (batch form; empty when streaming).
     pub window_sum: Vec<f64>,
-    /// Last-spike states, n × cols row-major.
+    /// Last-spike states, n × cols row-major (batch form; empty when streaming).
     pub last_spike: Vec<f64>,
+    /// The latest emitted row: window sums, then last-spike states (2 × cols).
+    latest: Vec<f64>,
     last: Vec<u64>,
     next_k: usize,
 }
@@ -35,23 +50,41 @@ impl LiquidState {
     /// `readout[j]` = neuron index of column j; `n_neurons` in the network; `n` readouts at
     /// stamps `first + k·interval`; window `window` steps; decay `tau_ms`.
     pub fn new(readout: &[usize], n_neurons: usize, first: u64, interval: u64, n: usize, window: u64, tau_ms: f64) -> Self {
+        let mut s = Self::streaming(readout, n_neurons, first, interval, window, tau_ms);
+        s.n = n;
+        s.store = true;
+        s.window_sum = vec![0.0; n * readout.len()];
+        s.last_spike = vec![0.0; n * readout.len()];
+        s
+    }
+
+    /// As [`LiquidState::new`] for an unbounded number of readouts, keeping only the latest
+    /// ([`LiquidState::row`]); allocates nothing after construction.
+    pub fn streaming(readout: &[usize], n_neurons: usize, first: u64, interval: u64, window: u64, tau_ms: f64) -> Self {
         let mut col = vec![-1i32; n_neurons];
         for (j, &i) in readout.iter().enumerate() {
             col[i] = j as i32;
         }
+        let interval = interval.max(1);
         let table = (0..window.max(1)).map(|d| (-((d as f64) * H) / tau_ms).exp()).collect();
+        let slots = (window / interval) as usize + 2;
+        let cols = readout.len();
         LiquidState {
             col,
-            cols: readout.len(),
+            cols,
             first,
-            interval: interval.max(1),
-            n,
+            interval,
+            n: usize::MAX,
             window,
             table,
             last_table_tau: tau_ms,
-            window_sum: vec![0.0; n * readout.len()],
-            last_spike: vec![0.0; n * readout.len()],
-            last: vec![u64::MAX; readout.len()],
+            open: vec![0.0; slots * cols],
+            slots,
+            store: false,
+            window_sum: Vec::new(),
+            last_spike: Vec::new(),
+            latest: vec![0.0; 2 * cols],
+            last: vec![u64::MAX; cols],
             next_k: 0,
         }
     }
@@ -59,6 +92,16 @@ impl LiquidState {
     /// Readout stamp of pattern k.
     pub fn readout_stamp(&self, k: usize) -> u64 {
         self.first + k as u64 * self.interval
+    }
+
+    /// Rows emitted so far.
+    pub fn emitted(&self) -> usize {
+        self.next_k
+    }
+
+    /// The latest emitted row (window sums, last-spike states), or None before the first.
+    pub fn row(&self) -> Option<(&[f64], &[f64])> {
+        (self.next_k > 0).then(|| self.latest.split_at(self.cols))
     }
 }
 
@@ -73,6 +116,8 @@ impl Observer for LiquidState {
         }
         let c = c as usize;
         self.last[c] = s;
+        // Rows k with R_k > s; every such row is open (k ≥ next_k: row next_k is emitted at the
+        // end of step R − 1, after the spikes of that step, whose stamp is R).
         let mut k = if s < self.first { 0 } else { ((s - self.first) / self.interval + 1) as usize };
         while k < self.n {
             let r = self.first + k as u64 * self.interval;
@@ -80,7 +125,8 @@ impl Observer for LiquidState {
             if d >= self.window {
                 break;
             }
-            self.window_sum[k * self.cols + c] += self.table[d as usize];
+            debug_assert!(k >= self.next_k && k - self.next_k < self.slots);
+            self.open[(k % self.slots) * self.cols + c] += self.table[d as usize];
             k += 1;
         }
     }
@@ -88,10 +134,17 @@ impl Observer for LiquidState {
     #[inline(always)]
     fn step_end(&mut self, m: u64, _v: &[f64], _u: &[f64]) {
         if self.next_k < self.n && m + 1 == self.first + self.next_k as u64 * self.interval {
-            let r = m + 1;
-            let row = &mut self.last_spike[self.next_k * self.cols..(self.next_k + 1) * self.cols];
-            for (x, &s) in row.iter_mut().zip(&self.last) {
+            let (r, k, cols) = (m + 1, self.next_k, self.cols);
+            let slot = &mut self.open[(k % self.slots) * cols..(k % self.slots + 1) * cols];
+            let (ws, ls) = self.latest.split_at_mut(cols);
+            ws.copy_from_slice(slot);
+            slot.fill(0.0);
+            for (x, &s) in ls.iter_mut().zip(&self.last) {
                 *x = if s == u64::MAX { 0.0 } else { (-(((r - s) as f64) * H) / self.last_table_tau).exp() };
+            }
+            if self.store {
+                self.window_sum[k * cols..(k + 1) * cols].copy_from_slice(ws);
+                self.last_spike[k * cols..(k + 1) * cols].copy_from_slice(ls);
             }
             self.next_k += 1;
         }

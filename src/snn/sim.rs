@@ -14,23 +14,19 @@
 //!    delivers at slice boundaries, so those never reach their synapses (§1.1); their deliveries
 //!    would land after the end anyway, so only the final tsodyks state notices.
 //!
-//! All buffers are allocated before the loop; the loop itself allocates nothing (the external
-//! event queue is a binary heap with one entry per train, pre-sized; in a step without an
-//! external event or a current change each costs one compare). Observers are a generic
-//! parameter, so `()` (no recording) compiles to nothing.
+//! The loop itself and its state are in [`super::engine`]: all buffers are allocated before the
+//! loop, the loop allocates nothing (in a step without an external event or a current change
+//! each costs one compare). Observers are a generic parameter, so `()` (no recording) compiles
+//! to nothing.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
-use super::izhikevich;
+use super::current_input::CurrentInput;
+use super::engine::Engine;
 use super::network::Network;
 use super::poisson::Trains;
-use super::ring::EventRing;
-use super::current_input::CurrentInput;
 use super::step_current::StepCurrent;
-use super::time::{stamp_ms, H};
-use super::tsodyks::{Factors, Tsodyks};
+use super::tsodyks::Tsodyks;
 use crate::error::{Error, Result};
+use crate::simd::Simd;
 
 /// Receives what happens during a run. Every method has an empty default.
 pub trait Observer {
@@ -124,11 +120,22 @@ pub struct Outcome {
 
 /// Simulate `n_steps` steps from the initial state. `gens` has one entry per generator.
 ///
-/// The step loop is compiled three times on x86-64 (baseline SSE2, AVX2, AVX-512F) and the
-/// widest the CPU supports is picked once per run, so the neuron pass is vectorised at the
-/// CPU's width with its constants hoisted out of the loop. Only the vector width differs: no
-/// FMA contraction, no reassociation, so every path gives the same bits.
+/// One [`Engine::advance`] over the whole run, on the level [`Simd::chosen`] (the widest the
+/// CPU runs unless `RESBENCH_SIMD` says otherwise): only the vector width of the neuron pass
+/// differs between levels, so every level gives the same bits.
 pub fn simulate<T: Trains, O: Observer>(
+    net: &Network,
+    n_steps: u64,
+    gens: &[StepCurrent],
+    trains: &mut T,
+    obs: &mut O,
+) -> Result<Outcome> {
+    simulate_on(Simd::chosen()?, net, n_steps, gens, trains, obs)
+}
+
+/// [`simulate`] on a given [`Simd`] level.
+pub fn simulate_on<T: Trains, O: Observer>(
+    simd: Simd,
     net: &Network,
     n_steps: u64,
     gens: &[StepCurrent],
@@ -138,144 +145,8 @@ pub fn simulate<T: Trains, O: Observer>(
     if gens.len() != net.n_gens {
         return Err(Error::param("generators", gens.len(), &format!("{} step current generators", net.n_gens)));
     }
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F (checked just above).
-            return unsafe { simulate_avx512(net, n_steps, gens, trains, obs) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            return unsafe { simulate_avx2(net, n_steps, gens, trains, obs) };
-        }
-    }
-    simulate_body(net, n_steps, gens, trains, obs)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn simulate_avx512<T: Trains, O: Observer>(net: &Network, n_steps: u64, gens: &[StepCurrent], trains: &mut T, obs: &mut O) -> Result<Outcome> {
-    simulate_body(net, n_steps, gens, trains, obs)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn simulate_avx2<T: Trains, O: Observer>(net: &Network, n_steps: u64, gens: &[StepCurrent], trains: &mut T, obs: &mut O) -> Result<Outcome> {
-    simulate_body(net, n_steps, gens, trains, obs)
-}
-
-/// The step loop (see the module doc). Neuron arrays are padded to a multiple of
-/// [`izhikevich::LANES`] with idle neurons (no input, never read, never delivered).
-#[inline(always)]
-fn simulate_body<T: Trains, O: Observer>(net: &Network, n_steps: u64, gens: &[StepCurrent], trains: &mut T, obs: &mut O) -> Result<Outcome> {
-    let n = net.n;
-    let n_pad = n.next_multiple_of(izhikevich::LANES);
-    let p = net.izh;
-    let mut v = vec![p.v_init; n_pad];
-    let mut u = vec![net.u_init.value(); n_pad];
-    let mut cur = vec![0.0f64; n_pad];
-    let mut spike_ring = EventRing::new(net.max_delay);
-    let mut s_in = vec![0.0f64; n_pad];
-    let mut tso = net.tsodyks.clone();
-    let mut currents = CurrentInput::new(&net.currents, gens);
-    let mut fired: Vec<u32> = Vec::with_capacity(n);
-    let mut spk = vec![0u8; n_pad];
-    let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::with_capacity(net.ext.len() + 1);
-    let mut mult = vec![0u32; net.ext.len()];
-    for k in 0..net.ext.len() {
-        if let Some((s, m)) = trains.next_event(k) {
-            mult[k] = m;
-            heap.push(Reverse((s, k as u32)));
-        }
-    }
-    let mut next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
     let last_slice = ((n_steps.max(1) - 1) / net.min_delay) * net.min_delay;
-    let mut st = Stats { steps: n_steps, ..Stats::default() };
-
-    for m in 0..n_steps {
-        // 1. step current generators (§1.3), event-driven: I changes only at amplitude changes
-        if m == currents.next {
-            currents.apply(m, &mut cur);
-        }
-        // 2. external trains (§1.5)
-        if m == next_ext {
-            while let Some(&Reverse((s, k))) = heap.peek() {
-                if s != m {
-                    break;
-                }
-                heap.pop();
-                let k = k as usize;
-                let e = net.ext[k];
-                spike_ring.add(m + e.delay as u64, e.target as usize, e.w * mult[k] as f64);
-                st.spike_events += 1;
-                if let Some((s2, m2)) = trains.next_event(k) {
-                    if s2 <= m {
-                        return Err(Error::param("external train", s2, "strictly increasing emission steps"));
-                    }
-                    mult[k] = m2;
-                    heap.push(Reverse((s2, k as u32)));
-                }
-            }
-            next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
-        }
-        // 3. neurons (§1.2), then a scan of the (rare) spike flags: 8 flag bytes as one word,
-        // its set bytes found with trailing_zeros (ascending, so padding comes last)
-        spike_ring.drain_into(m, &mut s_in);
-        if izhikevich::step_all(&p, H, &mut v, &mut u, &cur, &mut s_in, &mut spk) {
-            let (blocks, _) = spk.as_chunks::<8>();
-            'scan: for (b, flags) in blocks.iter().enumerate() {
-                let mut word = u64::from_le_bytes(*flags);
-                while word != 0 {
-                    let i = 8 * b + (word.trailing_zeros() / 8) as usize;
-                    if i >= n {
-                        break 'scan;
-                    }
-                    fired.push(i as u32);
-                    word &= word - 1;
-                }
-            }
-        }
-        // 4. deliveries (§1.4, §1.6)
-        if !fired.is_empty() {
-            let stamp = m + 1;
-            let deliver = m < last_slice;
-            let t = stamp_ms(stamp);
-            for &j in &fired {
-                let j = j as usize;
-                obs.spike(j, stamp);
-                if !deliver {
-                    continue;
-                }
-                for s in net.static_out(j) {
-                    spike_ring.add(m + s.delay as u64, s.target as usize, s.w);
-                }
-                let r = net.tsodyks_range(j);
-                st.spike_events += (net.static_out(j).len() + r.len()) as u64;
-                // Consecutive synapses with the same Δ (bits) and time constants share the
-                // factors (identical inputs of the same pure functions: same bits).
-                let mut memo: Option<(u64, Tsodyks, Factors)> = None;
-                for syn in &mut tso[r] {
-                    let h = t - syn.t_last;
-                    let f = match memo {
-                        Some((hb, ref proto, f)) if hb == h.to_bits() && proto.same_taus(syn) => f,
-                        _ => {
-                            let f = syn.factors(h);
-                            memo = Some((h.to_bits(), *syn, f));
-                            f
-                        }
-                    };
-                    let w = syn.on_spike_with(t, &f);
-                    spike_ring.add(m + syn.delay as u64, syn.target as usize, w);
-                }
-            }
-            st.spikes += fired.len() as u64;
-            fired.clear();
-        }
-        if O::WANTS_STEP {
-            obs.step_end(m, &v[..n], &u[..n]);
-        }
-    }
-    st.current_events = net.currents.len() as u64 * n_steps;
-    st.neuron_updates = n as u64 * n_steps;
-    Ok(Outcome { stats: st, tsodyks: tso })
+    let mut engine = Engine::new(net, CurrentInput::new(&net.currents, gens), trains, simd, last_slice);
+    engine.advance(n_steps, trains, obs)?;
+    Ok(engine.finish())
 }

@@ -23,9 +23,21 @@
 //! ≈ 0.22 ns per stored sparse entry at density 0.1 (≈ 1.4 entries stored per non-zero with the
 //! padding), so the sparse form wins below a density of about 0.3.
 
+//!
+//! Which compiled variant runs is a [`Kernel`] ([`crate::simd::Simd`]): obtained only from CPU
+//! detection, so the `unsafe` calls of the AVX2/AVX-512 variants below are sound whatever safe
+//! code does. The fields of [`Matrix`] are private: every stored column index is < `cols`
+//! (established by [`Matrix::from_dense`], the only constructor), and [`Matrix::mul_add_to`]
+//! checks `x.len() == cols` and `y.len() == rows` in every build before any unchecked access.
+
 use ndarray::ArrayView2;
 
+use super::kernels::{dense, sparse, SellRef};
 use super::params::Storage;
+use crate::simd::Simd;
+
+/// Which compiled variant of the kernels runs (see [`crate::simd`]).
+pub type Kernel = Simd;
 
 /// Rows per chunk of the sparse form.
 pub const LANES: usize = 8;
@@ -35,21 +47,22 @@ pub const SPARSE_MAX_DENSITY: f64 = 0.3;
 
 /// A matrix ready for `y += A·x`.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Matrix {
+pub struct Matrix {
+    rows: usize,
+    cols: usize,
+    nnz: usize,
+    form: Form,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Form {
     /// All entries, stored by columns, each column padded with zero rows to `ld` (a multiple of
     /// [`LANES`]): entry (i, j) at `cols_major[j·ld + i]`.
-    Dense { rows: usize, cols: usize, ld: usize, cols_major: Vec<f64>, nnz: usize },
+    Dense { ld: usize, cols_major: Vec<f64> },
     /// Sliced ELLPACK: chunk c (rows 8c .. 8c + 8) has `chunk_len[c]` entries per row, stored
-    /// from `chunk_start[c]` as `[k][lane]`; column indices increase along k within a row.
-    Sparse {
-        rows: usize,
-        cols: usize,
-        chunk_start: Vec<usize>,
-        chunk_len: Vec<usize>,
-        indices: Vec<u32>,
-        values: Vec<f64>,
-        nnz: usize,
-    },
+    /// from `chunk_start[c]` as `[k][lane]`; column indices increase along k within a row and
+    /// are all < cols.
+    Sparse { chunk_start: Vec<usize>, chunk_len: Vec<usize>, indices: Vec<u32>, values: Vec<f64> },
 }
 
 impl Matrix {
@@ -63,7 +76,8 @@ impl Matrix {
             Storage::Sparse => true,
             Storage::Auto => (nnz as f64) <= SPARSE_MAX_DENSITY * size as f64,
         };
-        if sparse {
+        assert!(cols <= u32::MAX as usize, "matrix with {cols} columns: column indices must fit in u32");
+        let form = if sparse {
             let per_row: Vec<Vec<(u32, f64)>> = a
                 .rows()
                 .into_iter()
@@ -85,7 +99,7 @@ impl Matrix {
                     }
                 }
             }
-            Matrix::Sparse { rows, cols, chunk_start, chunk_len, indices, values, nnz }
+            Form::Sparse { chunk_start, chunk_len, indices, values }
         } else {
             let ld = rows.div_ceil(LANES) * LANES;
             let mut cols_major = Vec::with_capacity(ld * cols);
@@ -93,241 +107,62 @@ impl Matrix {
                 cols_major.extend(col.iter().copied());
                 cols_major.resize(cols_major.len() + ld - rows, 0.0);
             }
-            Matrix::Dense { rows, cols, ld, cols_major, nnz }
-        }
+            Form::Dense { ld, cols_major }
+        };
+        Matrix { rows, cols, nnz, form }
     }
 
     /// Number of rows.
     pub fn rows(&self) -> usize {
-        match self {
-            Matrix::Dense { rows, .. } | Matrix::Sparse { rows, .. } => *rows,
-        }
+        self.rows
     }
 
     /// Number of columns.
     pub fn cols(&self) -> usize {
-        match self {
-            Matrix::Dense { cols, .. } | Matrix::Sparse { cols, .. } => *cols,
-        }
+        self.cols
     }
 
     /// Non-zero entries.
     pub fn nnz(&self) -> usize {
-        match self {
-            Matrix::Dense { nnz, .. } | Matrix::Sparse { nnz, .. } => *nnz,
-        }
+        self.nnz
     }
 
     /// Multiply-adds one `y += A·x` actually performs (dense: every entry; sparse: the non-zeros
     /// and the padding, counted over the real rows only).
     pub fn work(&self) -> usize {
-        match self {
-            Matrix::Dense { ld, cols, .. } => ld * cols,
-            Matrix::Sparse { rows, chunk_len, .. } => {
-                chunk_len.iter().enumerate().map(|(c, len)| len * (rows - c * LANES).min(LANES)).sum()
+        match &self.form {
+            Form::Dense { ld, .. } => ld * self.cols,
+            Form::Sparse { chunk_len, .. } => {
+                chunk_len.iter().enumerate().map(|(c, len)| len * (self.rows - c * LANES).min(LANES)).sum()
             }
         }
     }
 
     /// True for the sparse form.
     pub fn is_sparse(&self) -> bool {
-        matches!(self, Matrix::Sparse { .. })
+        matches!(self.form, Form::Sparse { .. })
     }
 
-    /// `y += A·x`. Lengths must match (`x.len() == cols`, `y.len() == rows`); checked by the
-    /// caller once per run, asserted here in debug builds.
+    /// `y += A·x` on the given kernel.
+    ///
+    /// # Panics
+    /// If `x.len() != cols` or `y.len() != rows` (checked in every build: the kernels read `x`
+    /// at the stored column indices without bounds checks).
     #[inline]
     pub fn mul_add_to(&self, x: &[f64], y: &mut [f64], kernel: Kernel) {
-        debug_assert_eq!(x.len(), self.cols());
-        debug_assert_eq!(y.len(), self.rows());
-        match self {
-            Matrix::Dense { ld, cols_major, .. } => kernel.dense(cols_major, *ld, x, y),
-            Matrix::Sparse { chunk_start, chunk_len, indices, values, .. } => {
-                kernel.sparse(&SellRef { chunk_start, chunk_len, indices, values }, x, y)
+        assert!(
+            x.len() == self.cols && y.len() == self.rows,
+            "mul_add_to: x has {} entries and y {}, the matrix is {} × {}",
+            x.len(),
+            y.len(),
+            self.rows,
+            self.cols
+        );
+        match &self.form {
+            Form::Dense { ld, cols_major } => dense(kernel, cols_major, *ld, x, y),
+            Form::Sparse { chunk_start, chunk_len, indices, values } => {
+                sparse(kernel, &SellRef { chunk_start, chunk_len, indices, values }, x, y)
             }
-        }
-    }
-}
-
-/// Which compiled variant of the kernels runs (chosen once per model, from the CPU).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kernel {
-    /// Portable code with software `f64::mul_add`.
-    Portable,
-    /// x86-64 with AVX2 and FMA.
-    #[cfg(target_arch = "x86_64")]
-    Avx2,
-    /// x86-64 with AVX-512F (and FMA).
-    #[cfg(target_arch = "x86_64")]
-    Avx512,
-}
-
-impl Kernel {
-    /// The fastest variant this CPU runs.
-    pub fn detect() -> Kernel {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("fma") {
-                return Kernel::Avx512;
-            }
-            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-                return Kernel::Avx2;
-            }
-        }
-        Kernel::Portable
-    }
-
-    #[inline]
-    fn dense(self, a: &[f64], ld: usize, x: &[f64], y: &mut [f64]) {
-        match self {
-            Kernel::Portable => dense_generic(a, ld, x, y),
-            // SAFETY: these variants are only constructed by `detect` after checking the features.
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2 => unsafe { dense_avx2(a, ld, x, y) },
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => unsafe { dense_avx512(a, ld, x, y) },
-        }
-    }
-
-    #[inline]
-    fn sparse(self, m: &SellRef, x: &[f64], y: &mut [f64]) {
-        match self {
-            Kernel::Portable => sparse_generic(m, x, y),
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2 => unsafe { sparse_avx2(m, x, y) },
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => unsafe { sparse_avx512(m, x, y) },
-        }
-    }
-}
-
-/// Rows per register block of the dense kernel: 8 AVX-512 accumulators, enough independent
-/// FMA chains to cover the FMA latency on two ports.
-const BLOCK: usize = 64;
-
-/// Rows i0 .. i0 + B of y += A·x (the rows beyond y.len() are padding: computed, not stored).
-#[inline(always)]
-fn dense_block<const B: usize>(a: &[f64], ld: usize, i0: usize, x: &[f64], y: &mut [f64]) {
-    let real = (y.len() - i0).min(B);
-    let mut acc = [0.0f64; B];
-    acc[..real].copy_from_slice(&y[i0..i0 + real]);
-    for (j, &xj) in x.iter().enumerate() {
-        let col: &[f64; B] = a[j * ld + i0..j * ld + i0 + B].try_into().expect("block inside the column");
-        for k in 0..B {
-            acc[k] = col[k].mul_add(xj, acc[k]);
-        }
-    }
-    y[i0..i0 + real].copy_from_slice(&acc[..real]);
-}
-
-/// y += A·x with A stored by columns of length `ld` (≥ y.len(), a multiple of 8).
-#[inline(always)]
-fn dense_body(a: &[f64], ld: usize, x: &[f64], y: &mut [f64]) {
-    assert!(a.len() >= ld * x.len() && ld >= y.len() && ld % LANES == 0);
-    let mut i0 = 0;
-    while i0 + BLOCK <= ld {
-        dense_block::<BLOCK>(a, ld, i0, x, y);
-        i0 += BLOCK;
-    }
-    match (ld - i0) / LANES {
-        0 => {}
-        1 => dense_block::<8>(a, ld, i0, x, y),
-        2 => dense_block::<16>(a, ld, i0, x, y),
-        3 => dense_block::<24>(a, ld, i0, x, y),
-        4 => dense_block::<32>(a, ld, i0, x, y),
-        5 => dense_block::<40>(a, ld, i0, x, y),
-        6 => dense_block::<48>(a, ld, i0, x, y),
-        _ => dense_block::<56>(a, ld, i0, x, y),
-    }
-}
-
-/// Borrowed sparse form, for the kernels.
-struct SellRef<'a> {
-    chunk_start: &'a [usize],
-    chunk_len: &'a [usize],
-    indices: &'a [u32],
-    values: &'a [f64],
-}
-
-#[inline(always)]
-fn sparse_body(m: &SellRef, x: &[f64], y: &mut [f64]) {
-    let rows = y.len();
-    // Every stored column index is < cols = x.len() (built so by `from_dense`; padding is 0).
-    assert!(!x.is_empty() || m.values.is_empty());
-    for (c, (&start, &len)) in m.chunk_start.iter().zip(m.chunk_len).enumerate() {
-        let r0 = c * LANES;
-        let lanes = (rows - r0).min(LANES);
-        let mut acc = [0.0f64; LANES];
-        acc[..lanes].copy_from_slice(&y[r0..r0 + lanes]);
-        let ix = &m.indices[start..start + len * LANES];
-        let vs = &m.values[start..start + len * LANES];
-        for (ix, vs) in ix.chunks_exact(LANES).zip(vs.chunks_exact(LANES)) {
-            for l in 0..LANES {
-                let j = ix[l] as usize;
-                debug_assert!(j < x.len());
-                // SAFETY: j < x.len(), see above.
-                let xj = unsafe { *x.get_unchecked(j) };
-                acc[l] = vs[l].mul_add(xj, acc[l]);
-            }
-        }
-        y[r0..r0 + lanes].copy_from_slice(&acc[..lanes]);
-    }
-}
-
-fn dense_generic(a: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
-    dense_body(a, rows, x, y)
-}
-
-fn sparse_generic(m: &SellRef, x: &[f64], y: &mut [f64]) {
-    sparse_body(m, x, y)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn dense_avx2(a: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
-    dense_body(a, rows, x, y)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn dense_avx512(a: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
-    dense_body(a, rows, x, y)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn sparse_avx2(m: &SellRef, x: &[f64], y: &mut [f64]) {
-    sparse_body(m, x, y)
-}
-
-/// The sparse kernel written with AVX-512 intrinsics (LLVM does not vectorize the gather):
-/// one 8-lane gather of x and one fused multiply-add per stored entry of a chunk. Same
-/// arithmetic, lane by lane, as [`sparse_body`].
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn sparse_avx512(m: &SellRef, x: &[f64], y: &mut [f64]) {
-    use std::arch::x86_64::*;
-    let rows = y.len();
-    assert!(m.indices.len() == m.values.len() && (!x.is_empty() || m.values.is_empty()));
-    for (c, (&start, &len)) in m.chunk_start.iter().zip(m.chunk_len).enumerate() {
-        let r0 = c * LANES;
-        let lanes = (rows - r0).min(LANES);
-        let mask: __mmask8 = if lanes == LANES { 0xff } else { ((1u16 << lanes) - 1) as u8 };
-        assert!(start + len * LANES <= m.values.len());
-        // SAFETY: the chunk's entries lie inside `indices`/`values` (asserted), every index is
-        // < x.len() (built so by `from_dense`), and the masked load/store touch rows r0..r0+lanes
-        // of y only.
-        unsafe {
-            let mut acc = _mm512_maskz_loadu_pd(mask, y.as_ptr().add(r0));
-            let (mut ip, mut vp) = (m.indices.as_ptr().add(start), m.values.as_ptr().add(start));
-            for _ in 0..len {
-                let idx = _mm256_loadu_si256(ip as *const __m256i);
-                let xv = _mm512_i32gather_pd::<8>(idx, x.as_ptr());
-                acc = _mm512_fmadd_pd(_mm512_loadu_pd(vp), xv, acc);
-                ip = ip.add(LANES);
-                vp = vp.add(LANES);
-            }
-            _mm512_mask_storeu_pd(y.as_mut_ptr().add(r0), mask, acc);
         }
     }
 }
@@ -345,10 +180,8 @@ mod tests {
     /// kernel this CPU runs, for sizes that exercise every block remainder.
     #[test]
     fn dense_and_sparse_match_naive_and_each_other() {
-        let mut kernels = vec![Kernel::Portable];
-        if Kernel::detect() != Kernel::Portable {
-            kernels.push(Kernel::detect());
-        }
+        let kernels = Kernel::available();
+        assert!(kernels.len() >= 2, "at least the scalar and the baseline kernels");
         for &(r, c) in &[(1, 1), (3, 5), (41, 13), (70, 70), (100, 113)] {
             let a = Array2::from_shape_fn((r, c), |(i, j)| {
                 if (i * 7 + j * 3) % 4 == 0 { ((i + 2 * j) as f64).sin() } else { 0.0 }
@@ -373,6 +206,14 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    #[should_panic(expected = "mul_add_to")]
+    fn wrong_lengths_panic_in_every_build() {
+        let m = Matrix::from_dense(Array2::<f64>::eye(9).view(), Storage::Sparse);
+        let mut y = vec![0.0; 9];
+        m.mul_add_to(&[1.0; 8], &mut y, Kernel::best());
     }
 
     #[test]

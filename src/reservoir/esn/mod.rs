@@ -21,8 +21,12 @@
 //! `Run::ops.multiply_adds` counts exactly these multiply-adds. tanh is this crate's own
 //! vectorised one ([`tanh`], within 4 ulp of glibc's, the same bits on every CPU). The step
 //! loop allocates nothing:
-//! the state row t − 1 is read from, and row t written into, the output matrix itself.
+//! the state row t − 1 is read from, and row t written into, the output matrix itself. The
+//! stepper ([`Reservoir::start`]) keeps x(t−1) and runs the same update. The kernels run on the
+//! [`Kernel`] level chosen at build time ([`crate::simd`]: the widest the CPU runs, or
+//! `RESBENCH_SIMD`); every level gives the same bits.
 
+mod kernels;
 pub mod matrix;
 pub mod params;
 pub mod tanh;
@@ -33,6 +37,7 @@ use ndarray::{Array2, ArrayView1, ArrayView2};
 pub use matrix::{Kernel, Matrix};
 pub use params::{EsnParams, Storage};
 
+use super::stream::{check_finite, check_step, Stepper};
 use super::{check_inputs, params as pmap, ModelSpec, Ops, ParamMap, Reservoir, Run};
 use crate::data::channels::N_TORQUES;
 use crate::data::encoding::Encoding;
@@ -97,7 +102,7 @@ impl Esn {
             include_input,
             w: Matrix::from_dense(w, storage),
             w_in: Matrix::from_dense(w_in, storage),
-            kernel: Kernel::detect(),
+            kernel: Kernel::chosen()?,
         })
     }
 
@@ -132,25 +137,81 @@ impl Esn {
         let mut aug = vec![0.0; 1 + self.inputs];
         aug[0] = 1.0;
         let mut pre = vec![0.0; units];
-        let (lr, keep) = (self.lr, 1.0 - self.lr);
         let buf = states.as_slice_mut().expect("fresh array is in standard layout");
         for (t, u) in inputs.rows().into_iter().enumerate() {
             for (a, &v) in aug[1..].iter_mut().zip(u.iter()) {
                 *a = v;
             }
-            pre.fill(0.0);
-            self.w_in.mul_add_to(&aug, &mut pre, self.kernel);
             let (done, rest) = buf.split_at_mut(t * d);
             let prev: &[f64] = if t == 0 { &x0 } else { &done[(t - 1) * d..(t - 1) * d + units] };
-            self.w.mul_add_to(prev, &mut pre, self.kernel);
-            let row = &mut rest[..d];
-            tanh::leak(self.kernel, &pre, prev, &mut row[..units], keep, lr);
-            if self.include_input {
-                row[units..].copy_from_slice(&aug[1..]);
-            }
+            self.update(&aug, &mut pre, prev, &mut rest[..d]);
         }
-        let per_step = (self.w.work() + self.w_in.work() + units) as u64;
-        Ok(Run { states, ops: Ops { multiply_adds: per_step * n as u64, ..Ops::default() } })
+        Ok(Run { states, ops: Ops { multiply_adds: self.work_per_step() * n as u64, ..Ops::default() } })
+    }
+
+    /// Use the given kernel instead of the one chosen at build time (every kernel gives the
+    /// same bits; for tests and benchmarks of each compiled path).
+    pub fn with_kernel(mut self, kernel: Kernel) -> Esn {
+        self.kernel = kernel;
+        self
+    }
+
+    /// The kernel the step runs on.
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    /// Multiply-adds per step (see the module).
+    fn work_per_step(&self) -> u64 {
+        (self.w.work() + self.w_in.work() + self.units) as u64
+    }
+
+    /// One step: `row` (state_dim) = the state after x(t−1) = `prev` (units) with input
+    /// `aug` = [1; u(t)]; `pre` is scratch (units). The one update `run` and the stepper share.
+    #[inline]
+    fn update(&self, aug: &[f64], pre: &mut [f64], prev: &[f64], row: &mut [f64]) {
+        let units = self.units;
+        pre.fill(0.0);
+        self.w_in.mul_add_to(aug, pre, self.kernel);
+        self.w.mul_add_to(prev, pre, self.kernel);
+        tanh::leak(self.kernel, pre, prev, &mut row[..units], 1.0 - self.lr, self.lr);
+        if self.include_input {
+            row[units..].copy_from_slice(&aug[1..]);
+        }
+    }
+}
+
+/// The ESN's stepper: x(t−1), the augmented input [1; u(t)] and the scratch of [`Esn::update`].
+struct EsnStepper<'a> {
+    esn: &'a Esn,
+    x: Vec<f64>,
+    aug: Vec<f64>,
+    pre: Vec<f64>,
+    samples: u64,
+}
+
+impl Stepper for EsnStepper<'_> {
+    fn input_dim(&self) -> usize {
+        self.esn.inputs
+    }
+    fn state_dim(&self) -> usize {
+        self.esn.state_dim()
+    }
+    fn samples(&self) -> u64 {
+        self.samples
+    }
+    fn ops(&self) -> Ops {
+        Ops { multiply_adds: self.esn.work_per_step() * self.samples, ..Ops::default() }
+    }
+    fn step(&mut self, input: &[f64], state: &mut [f64]) -> Result<()> {
+        let e = self.esn;
+        check_step("esn", self.samples, input, e.inputs, state, e.state_dim())?;
+        check_finite("esn", self.samples, input)?;
+        self.aug[1..].copy_from_slice(input);
+        e.update(&self.aug, &mut self.pre, &self.x, state);
+        self.x.copy_from_slice(&state[..e.units]);
+        self.samples += 1;
+        Ok(())
     }
 }
 
@@ -191,6 +252,11 @@ impl Reservoir for Esn {
     }
     fn run(&self, inputs: ArrayView2<f64>) -> Result<Run> {
         self.run_from(inputs, ndarray::Array1::zeros(self.units).view())
+    }
+    fn start(&self) -> Result<Box<dyn Stepper + '_>> {
+        let mut aug = vec![0.0; 1 + self.inputs];
+        aug[0] = 1.0;
+        Ok(Box::new(EsnStepper { esn: self, x: vec![0.0; self.units], aug, pre: vec![0.0; self.units], samples: 0 }))
     }
 }
 

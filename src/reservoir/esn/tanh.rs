@@ -16,6 +16,7 @@
 //! of IEEE operations, so it gives the same bits on every CPU, unlike a platform libm.
 
 use super::matrix::Kernel;
+use crate::simd::Path;
 
 const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
 const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
@@ -58,19 +59,41 @@ pub fn tanh(x: f64) -> f64 {
     (e / (e + 2.0)).copysign(x)
 }
 
+/// One leaky update, the formula every variant uses.
+#[inline(always)]
+fn leak_one(p: f64, xp: f64, keep: f64, lr: f64) -> f64 {
+    keep * xp + lr * tanh(p)
+}
+
+/// [`leak_one`] behind a call the loop vectoriser cannot look through (the scalar variant).
+#[inline(never)]
+fn leak_one_outlined(p: f64, xp: f64, keep: f64, lr: f64) -> f64 {
+    leak_one(p, xp, keep, lr)
+}
+
 #[inline(always)]
 fn leak_body(pre: &[f64], prev: &[f64], out: &mut [f64], keep: f64, lr: f64) {
     for ((o, &p), &xp) in out.iter_mut().zip(pre).zip(prev) {
-        *o = keep * xp + lr * tanh(p);
+        *o = leak_one(p, xp, keep, lr);
     }
 }
 
+fn leak_scalar(pre: &[f64], prev: &[f64], out: &mut [f64], keep: f64, lr: f64) {
+    for ((o, &p), &xp) in out.iter_mut().zip(pre).zip(prev) {
+        *o = leak_one_outlined(p, xp, keep, lr);
+    }
+}
+
+/// # Safety
+/// The CPU must support AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn leak_avx2(pre: &[f64], prev: &[f64], out: &mut [f64], keep: f64, lr: f64) {
     leak_body(pre, prev, out, keep, lr)
 }
 
+/// # Safety
+/// The CPU must support AVX-512F, AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
 unsafe fn leak_avx512(pre: &[f64], prev: &[f64], out: &mut [f64], keep: f64, lr: f64) {
@@ -78,15 +101,28 @@ unsafe fn leak_avx512(pre: &[f64], prev: &[f64], out: &mut [f64], keep: f64, lr:
 }
 
 /// `out[i] = keep·prev[i] + lr·tanh(pre[i])` (keep = 1 − lr), on the given kernel.
+///
+/// # Panics
+/// If the three slices differ in length (checked in every build).
 #[inline]
 pub fn leak(kernel: Kernel, pre: &[f64], prev: &[f64], out: &mut [f64], keep: f64, lr: f64) {
-    match kernel {
-        Kernel::Portable => leak_body(pre, prev, out, keep, lr),
-        // SAFETY: these variants are only constructed by `Kernel::detect` after checking the features.
+    assert!(
+        pre.len() == out.len() && prev.len() == out.len(),
+        "leak: pre {}, prev {}, out {} entries",
+        pre.len(),
+        prev.len(),
+        out.len()
+    );
+    match kernel.path() {
+        Path::Scalar => leak_scalar(pre, prev, out, keep, lr),
+        Path::Baseline => leak_body(pre, prev, out, keep, lr),
+        // SAFETY: a `Simd` with this path exists only if the CPU has AVX2 and FMA
+        // (`crate::simd::Simd` is constructed only after detection).
         #[cfg(target_arch = "x86_64")]
-        Kernel::Avx2 => unsafe { leak_avx2(pre, prev, out, keep, lr) },
+        Path::Avx2 => unsafe { leak_avx2(pre, prev, out, keep, lr) },
+        // SAFETY: as above, for AVX-512F, AVX2 and FMA.
         #[cfg(target_arch = "x86_64")]
-        Kernel::Avx512 => unsafe { leak_avx512(pre, prev, out, keep, lr) },
+        Path::Avx512 => unsafe { leak_avx512(pre, prev, out, keep, lr) },
     }
 }
 
@@ -135,10 +171,12 @@ mod tests {
         let pre: Vec<f64> = (0..103).map(|i| (i as f64 - 51.0) * 0.173).collect();
         let prev: Vec<f64> = (0..103).map(|i| (i as f64 * 0.7).sin()).collect();
         let mut a = vec![0.0; 103];
-        leak(Kernel::Portable, &pre, &prev, &mut a, 0.3, 0.7);
-        let mut b = vec![0.0; 103];
-        leak(Kernel::detect(), &pre, &prev, &mut b, 0.3, 0.7);
-        assert_eq!(a, b);
+        leak(Kernel::SCALAR, &pre, &prev, &mut a, 0.3, 0.7);
+        for k in Kernel::available() {
+            let mut b = vec![0.0; 103];
+            leak(k, &pre, &prev, &mut b, 0.3, 0.7);
+            assert_eq!(a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "{k}");
+        }
         for i in 0..103 {
             assert!((a[i] - (0.3 * prev[i] + 0.7 * pre[i].tanh())).abs() < 1e-15);
         }

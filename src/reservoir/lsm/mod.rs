@@ -28,17 +28,21 @@
 //! * **Seeds**: the network from `seed::rng(seed, Weights)`, the noise from
 //!   `seed::rng(seed, Noise)`, created afresh in every `run`: same inputs and seed → bit-identical
 //!   states. The step loop allocates nothing.
+//! * **Streaming** ([`Reservoir::start`], file `stream.rs`): the same protocol one sample at a time,
+//!   the engine advanced from one readout to the next (600 steps of 0.1 ms per sample with the
+//!   defaults), giving the batch states bit for bit.
 
 pub mod build;
 pub mod export;
 pub mod params;
+mod stream;
 
 use ndarray::{Array2, ArrayView2};
 
 pub use params::LsmParams;
 use params::{Gap, StateKind};
 
-use super::{check_inputs, params as pmap, ModelSpec, Ops, ParamMap, Reservoir, Run};
+use super::{check_inputs, params as pmap, ModelSpec, Ops, ParamMap, Reservoir, Run, Stepper};
 use crate::data::channels::N_TORQUES;
 use crate::data::encoding::Encoding;
 use crate::error::{Error, Result};
@@ -47,7 +51,8 @@ use crate::snn::liquid_state::LiquidState;
 use crate::snn::network::Network;
 use crate::snn::poisson::Poisson;
 use crate::snn::replay::protocol_generators;
-use crate::snn::sim::{simulate, Observer, SpikeRecorder, Stats};
+use crate::simd::Simd;
+use crate::snn::sim::{simulate_on, Observer, SpikeRecorder, Stats};
 use crate::snn::time::{ms_to_steps, stamp_ms, H};
 
 /// The built LSM (immutable).
@@ -58,6 +63,7 @@ pub struct Lsm {
     n_in: usize,
     readout: Vec<usize>,
     seed: u64,
+    simd: Simd,
 }
 
 /// A recorded run, for the rate map (Fig. 6) and the decay traces (Fig. 7).
@@ -100,7 +106,14 @@ impl Lsm {
         let net = build::build_network(&p, n_in, seed)?;
         let n_read = if p.readout_inh { p.n_exc + p.n_inh } else { p.n_exc };
         let readout = (n_in..n_in + n_read).collect();
-        Ok(Lsm { params: p, net, n_in, readout, seed })
+        Ok(Lsm { params: p, net, n_in, readout, seed, simd: Simd::chosen()? })
+    }
+
+    /// Run the engine on the given SIMD level instead of the one chosen at build time (every
+    /// level gives the same bits; for tests and benchmarks of each compiled path).
+    pub fn with_simd(mut self, simd: Simd) -> Lsm {
+        self.simd = simd;
+        self
     }
 
     /// The parameters.
@@ -144,7 +157,7 @@ impl Lsm {
         let state = LiquidState::new(&self.readout, self.net.neurons(), first, interval, n, window, p.state_tau_ms);
         let mut noise = Poisson::new(self.net.external().len(), p.noise_rate_hz, H, 1, seed::rng(self.seed, Purpose::Noise));
         let mut obs = (state, extra);
-        let out = simulate(&self.net, n_steps, &gens, &mut noise, &mut obs)?;
+        let out = simulate_on(self.simd, &self.net, n_steps, &gens, &mut noise, &mut obs)?;
         Ok((obs.0, out.stats, n_steps))
     }
 
@@ -222,5 +235,10 @@ impl Reservoir for Lsm {
             states,
             ops: Ops { synaptic_events: st.spike_events, neuron_updates: st.neuron_updates, multiply_adds: 0 },
         })
+    }
+    /// The per-sample protocol (file `stream.rs`); an error if the parameters make a state depend on
+    /// the next sample (a readout after the next pattern's input has arrived).
+    fn start(&self) -> Result<Box<dyn Stepper + '_>> {
+        Ok(Box::new(stream::LsmStepper::new(self)?))
     }
 }

@@ -1,0 +1,243 @@
+//! The dynamic state of one run and its step loop ([`super::sim`] describes the steps), which can
+//! be advanced in pieces: [`Engine::advance`] runs steps `now .. until` and stops, keeping every
+//! buffer, so a run cut into pieces performs exactly the operations of the uncut run. This is
+//! what the streaming LSM uses (a few hundred steps per input sample, with the currents of the
+//! sample fed in between, [`CurrentInput::feed`]); [`super::sim::simulate`] is one `advance`.
+//!
+//! All buffers are allocated in [`Engine::new`]; the loop allocates nothing (the external event
+//! queue is a binary heap with one entry per train, pre-sized; the spike ring's event lists keep
+//! their capacity, so after the first slot cycles they stop growing).
+//!
+//! The loop is compiled once per [`Simd`] level (scalar: the neuron pass one neuron at a time;
+//! baseline; AVX2; AVX-512F) and the engine's level picks one. Only the vector width differs: no
+//! FMA contraction, no reassociation, so every level gives the same bits.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::current_input::CurrentInput;
+use super::izhikevich;
+use super::network::Network;
+use super::poisson::Trains;
+use super::ring::EventRing;
+use super::sim::{Observer, Outcome, Stats};
+use super::time::{stamp_ms, H};
+use super::tsodyks::{Factors, Tsodyks};
+use crate::error::{Error, Result};
+use crate::simd::{Path, Simd};
+
+/// A run in progress. Neuron arrays are padded to a multiple of [`izhikevich::LANES`] with idle
+/// neurons (no input, never read, never delivered).
+#[derive(Debug, Clone)]
+pub struct Engine<'a> {
+    net: &'a Network,
+    simd: Simd,
+    v: Vec<f64>,
+    u: Vec<f64>,
+    cur: Vec<f64>,
+    s_in: Vec<f64>,
+    spk: Vec<u8>,
+    fired: Vec<u32>,
+    spike_ring: EventRing,
+    tso: Vec<Tsodyks>,
+    currents: CurrentInput<'a>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    mult: Vec<u32>,
+    next_ext: u64,
+    /// Spikes of steps ≥ this are not delivered (NEST's last slice, see [`super::sim`]).
+    deliver_before: u64,
+    /// The next step to simulate.
+    m: u64,
+    st: Stats,
+}
+
+impl<'a> Engine<'a> {
+    /// A run of `net` from its initial state with the current inputs `currents`, pulling the
+    /// first event of every external train from `trains`. Spikes of steps ≥ `deliver_before` are
+    /// not delivered (`u64::MAX`: all are).
+    pub fn new<T: Trains>(net: &'a Network, currents: CurrentInput<'a>, trains: &mut T, simd: Simd, deliver_before: u64) -> Self {
+        let n_pad = net.n.next_multiple_of(izhikevich::LANES);
+        let mut heap = BinaryHeap::with_capacity(net.ext.len() + 1);
+        let mut mult = vec![0u32; net.ext.len()];
+        for (k, m) in mult.iter_mut().enumerate() {
+            if let Some((s, n)) = trains.next_event(k) {
+                *m = n;
+                heap.push(Reverse((s, k as u32)));
+            }
+        }
+        let next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
+        Engine {
+            net,
+            simd,
+            v: vec![net.izh.v_init; n_pad],
+            u: vec![net.u_init.value(); n_pad],
+            cur: vec![0.0; n_pad],
+            s_in: vec![0.0; n_pad],
+            spk: vec![0u8; n_pad],
+            fired: Vec::with_capacity(net.n),
+            spike_ring: EventRing::new(net.max_delay),
+            tso: net.tsodyks.clone(),
+            currents,
+            heap,
+            mult,
+            next_ext,
+            deliver_before,
+            m: 0,
+            st: Stats::default(),
+        }
+    }
+
+    /// The next step to simulate (= steps simulated so far).
+    pub fn now(&self) -> u64 {
+        self.m
+    }
+
+    /// The current inputs, to feed changes between two [`Engine::advance`] calls.
+    pub fn currents_mut(&mut self) -> &mut CurrentInput<'a> {
+        &mut self.currents
+    }
+
+    /// Counts so far.
+    pub fn stats(&self) -> Stats {
+        let m = self.m;
+        Stats {
+            steps: m,
+            current_events: self.net.currents.len() as u64 * m,
+            neuron_updates: self.net.n as u64 * m,
+            ..self.st
+        }
+    }
+
+    /// Counts and the final tsodyks states.
+    pub fn finish(self) -> Outcome {
+        Outcome { stats: self.stats(), tsodyks: self.tso }
+    }
+
+    /// Simulate steps `now() .. until` (nothing if `until ≤ now()`).
+    pub fn advance<T: Trains, O: Observer>(&mut self, until: u64, trains: &mut T, obs: &mut O) -> Result<()> {
+        match self.simd.path() {
+            Path::Scalar => advance_body::<T, O, true>(self, until, trains, obs),
+            Path::Baseline => advance_body::<T, O, false>(self, until, trains, obs),
+            // SAFETY: a `Simd` with this path exists only if the CPU has AVX2 (and FMA), checked
+            // by `crate::simd` before constructing it; the callee enables AVX2 only.
+            #[cfg(target_arch = "x86_64")]
+            Path::Avx2 => unsafe { advance_avx2(self, until, trains, obs) },
+            // SAFETY: as above, for AVX-512F.
+            #[cfg(target_arch = "x86_64")]
+            Path::Avx512 => unsafe { advance_avx512(self, until, trains, obs) },
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn advance_avx512<T: Trains, O: Observer>(e: &mut Engine, until: u64, trains: &mut T, obs: &mut O) -> Result<()> {
+    advance_body::<T, O, false>(e, until, trains, obs)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn advance_avx2<T: Trains, O: Observer>(e: &mut Engine, until: u64, trains: &mut T, obs: &mut O) -> Result<()> {
+    advance_body::<T, O, false>(e, until, trains, obs)
+}
+
+/// The step loop (see [`super::sim`]); `SCALAR` runs the neuron pass one neuron at a time.
+#[inline(always)]
+fn advance_body<T: Trains, O: Observer, const SCALAR: bool>(e: &mut Engine, until: u64, trains: &mut T, obs: &mut O) -> Result<()> {
+    let Engine { net, v, u, cur, s_in, spk, fired, spike_ring, tso, currents, heap, mult, next_ext, deliver_before, m: now, st, .. } = e;
+    let net: &Network = *net;
+    let n = net.n;
+    let p = net.izh;
+    let deliver_before = *deliver_before;
+    for m in *now..until {
+        // 1. step current generators (§1.3), event-driven: I changes only at amplitude changes
+        if m == currents.next {
+            currents.apply(m, cur);
+        }
+        // 2. external trains (§1.5)
+        if m == *next_ext {
+            while let Some(&Reverse((s, k))) = heap.peek() {
+                if s != m {
+                    break;
+                }
+                heap.pop();
+                let k = k as usize;
+                let x = net.ext[k];
+                spike_ring.add(m + x.delay as u64, x.target as usize, x.w * mult[k] as f64);
+                st.spike_events += 1;
+                if let Some((s2, m2)) = trains.next_event(k) {
+                    if s2 <= m {
+                        *now = m;
+                        return Err(Error::param("external train", s2, "strictly increasing emission steps"));
+                    }
+                    mult[k] = m2;
+                    heap.push(Reverse((s2, k as u32)));
+                }
+            }
+            *next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
+        }
+        // 3. neurons (§1.2), then a scan of the (rare) spike flags: 8 flag bytes as one word,
+        // its set bytes found with trailing_zeros (ascending, so padding comes last)
+        spike_ring.drain_into(m, s_in);
+        let any = if SCALAR {
+            izhikevich::step_all_scalar(&p, H, v, u, cur, s_in, spk)
+        } else {
+            izhikevich::step_all(&p, H, v, u, cur, s_in, spk)
+        };
+        if any {
+            let (blocks, _) = spk.as_chunks::<8>();
+            'scan: for (b, flags) in blocks.iter().enumerate() {
+                let mut word = u64::from_le_bytes(*flags);
+                while word != 0 {
+                    let i = 8 * b + (word.trailing_zeros() / 8) as usize;
+                    if i >= n {
+                        break 'scan;
+                    }
+                    fired.push(i as u32);
+                    word &= word - 1;
+                }
+            }
+        }
+        // 4. deliveries (§1.4, §1.6)
+        if !fired.is_empty() {
+            let stamp = m + 1;
+            let deliver = m < deliver_before;
+            let t = stamp_ms(stamp);
+            for &j in fired.iter() {
+                let j = j as usize;
+                obs.spike(j, stamp);
+                if !deliver {
+                    continue;
+                }
+                for s in net.static_out(j) {
+                    spike_ring.add(m + s.delay as u64, s.target as usize, s.w);
+                }
+                let r = net.tsodyks_range(j);
+                st.spike_events += (net.static_out(j).len() + r.len()) as u64;
+                // Consecutive synapses with the same Δ (bits) and time constants share the
+                // factors (identical inputs of the same pure functions: same bits).
+                let mut memo: Option<(u64, Tsodyks, Factors)> = None;
+                for syn in &mut tso[r] {
+                    let h = t - syn.t_last;
+                    let f = match memo {
+                        Some((hb, ref proto, f)) if hb == h.to_bits() && proto.same_taus(syn) => f,
+                        _ => {
+                            let f = syn.factors(h);
+                            memo = Some((h.to_bits(), *syn, f));
+                            f
+                        }
+                    };
+                    let w = syn.on_spike_with(t, &f);
+                    spike_ring.add(m + syn.delay as u64, syn.target as usize, w);
+                }
+            }
+            st.spikes += fired.len() as u64;
+            fired.clear();
+        }
+        if O::WANTS_STEP {
+            obs.step_end(m, &v[..n], &u[..n]);
+        }
+    }
+    *now = until.max(*now);
+    Ok(())
+}
