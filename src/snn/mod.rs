@@ -17,7 +17,7 @@
 //! | [`connect`] | connection rules: fixed in/out-degree, one-to-one, all-to-all | §1.8 |
 //! | [`network`] | the built network: CSR outgoing synapse lists, devices | §1.11 |
 //! | [`engine`] | the run state and the step loop, advanced in pieces for streaming; compiled per SIMD level | §1.11 |
-| [`sim`] | whole runs and the [`sim::Observer`] hook (recording costs nothing when off) | §1.11 |
+//! | [`sim`] | whole runs and the [`sim::Observer`] hook (recording costs nothing when off) | §1.11 |
 //! | [`liquid_state`] | window-sum and last-spike (eq. 5) readout states | §1.9, §1.11.3 |
 //! | [`replay`] | load and re-run a NEST reference directory, compare everything | §2.3 fixture |
 //!
