@@ -49,6 +49,7 @@ pub mod results;
 pub mod scenario;
 pub mod seed;
 pub mod selection;
+pub mod simd;
 pub mod sim;
 pub mod snn;
 pub mod validate;

@@ -14,6 +14,10 @@
 //!
 //! Adding a variant: one file here with `XParams` (serde, `deny_unknown_fields`, defaults,
 //! `validate`) and a type implementing [`Reservoir`], plus one line in [`registry::REGISTRY`].
+//!
+//! Besides the batch `run`, every registered model can be stepped one sample at a time
+//! ([`Reservoir::start`] → [`stream::Stepper`]) with the same states bit for bit; see
+//! [`stream`] for that contract.
 
 pub mod esn;
 pub mod identity;
@@ -24,6 +28,7 @@ pub mod params;
 pub mod registry;
 pub mod space;
 pub mod spikes;
+pub mod stream;
 pub mod tdl;
 
 use std::ops::Range;
@@ -39,6 +44,7 @@ pub use params::ParamMap;
 pub use registry::{build, build_for, find, ModelSpec, REGISTRY};
 pub use space::SearchSpace;
 pub use spikes::SpikeTrace;
+pub use stream::Stepper;
 
 /// Work done by one run, for the efficiency table.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -113,6 +119,16 @@ pub trait Reservoir: Send + Sync {
     fn record_spikes(&self, inputs: ArrayView2<f64>, keep: Range<usize>) -> Result<Option<SpikeTrace>> {
         let _ = (inputs, keep);
         Ok(None)
+    }
+    /// A stepper at the fresh start of `run`: stepping the rows of `inputs` one at a time
+    /// gives `run(inputs).states` bit for bit ([`stream`] has the contract). Every registered
+    /// model has one; the default (for models defined elsewhere that have none) is an error.
+    fn start(&self) -> Result<Box<dyn Stepper + '_>> {
+        Err(crate::error::Error::param(
+            "model",
+            self.name(),
+            "a model that implements `Reservoir::start` (streaming, one sample at a time)",
+        ))
     }
 }
 

@@ -28,12 +28,16 @@
 //! * **Seeds**: the network from `seed::rng(seed, Weights)`, the noise from
 //!   `seed::rng(seed, Noise)`, created afresh in every `run`: same inputs and seed → bit-identical
 //!   states. The step loop allocates nothing.
+//! * **Streaming** ([`Reservoir::start`], file `stream.rs`): the same protocol one sample at a time,
+//!   the engine advanced from one readout to the next (600 steps of 0.1 ms per sample with the
+//!   defaults), giving the batch states bit for bit.
 
 pub mod build;
 pub mod params;
 pub mod search;
 pub mod shares;
 pub mod stimulus;
+mod stream;
 
 use std::ops::Range;
 
@@ -42,7 +46,7 @@ use ndarray::{Array2, ArrayView2};
 pub use params::LsmParams;
 use params::{Gap, StateKind};
 
-use super::{check_inputs, params as pmap, InputShares, ModelSpec, Ops, ParamMap, Reservoir, Run, SpikeTrace};
+use super::{check_inputs, params as pmap, InputShares, ModelSpec, Ops, ParamMap, Reservoir, Run, SpikeTrace, Stepper};
 use crate::data::channels::N_TORQUES;
 use crate::data::encoding::Encoding;
 use crate::error::{Error, Result};
@@ -50,7 +54,8 @@ use crate::seed::{self, Purpose};
 use crate::snn::liquid_state::LiquidState;
 use crate::snn::network::Network;
 use crate::snn::poisson::Poisson;
-use crate::snn::sim::{simulate, Observer, SpikeRecorder, Stats};
+use crate::simd::Simd;
+use crate::snn::sim::{simulate_on, Observer, SpikeRecorder, Stats};
 use crate::snn::time::{ms_to_steps, stamp_ms, H};
 use stimulus::protocol_generators;
 
@@ -62,6 +67,7 @@ pub struct Lsm {
     n_in: usize,
     readout: Vec<usize>,
     seed: u64,
+    simd: Simd,
 }
 
 /// A recorded run, for the rate map (Fig. 6) and the decay traces (Fig. 7).
@@ -111,7 +117,14 @@ impl Lsm {
         let net = build::build_network(&p, n_in, seed)?;
         let n_read = if p.readout_inh { p.n_exc + p.n_inh } else { p.n_exc };
         let readout = (n_in..n_in + n_read).collect();
-        Ok(Lsm { params: p, net, n_in, readout, seed })
+        Ok(Lsm { params: p, net, n_in, readout, seed, simd: Simd::chosen()? })
+    }
+
+    /// Run the engine on the given SIMD level instead of the one chosen at build time (every
+    /// level gives the same bits; for tests and benchmarks of each compiled path).
+    pub fn with_simd(mut self, simd: Simd) -> Lsm {
+        self.simd = simd;
+        self
     }
 
     /// The parameters.
@@ -166,7 +179,7 @@ impl Lsm {
         let state = LiquidState::new(&self.readout, self.net.neurons(), first, interval, n, window, p.state_tau_ms);
         let mut noise = Poisson::new(self.net.external().len(), p.noise_rate_hz, H, 1, seed::rng(self.seed, Purpose::Noise));
         let mut obs = (state, extra);
-        let out = simulate(&self.net, n_steps, &gens, &mut noise, &mut obs)?;
+        let out = simulate_on(self.simd, &self.net, n_steps, &gens, &mut noise, &mut obs)?;
         Ok((obs.0, out.stats, n_steps))
     }
 
@@ -276,5 +289,10 @@ impl Reservoir for Lsm {
     }
     fn input_shares(&self, inputs: ArrayView2<f64>) -> Result<Option<InputShares>> {
         self.input_shares_with_count(inputs).map(|r| Some(r.0))
+    }
+    /// The per-sample protocol (file `stream.rs`); an error if the parameters make a state depend on
+    /// the next sample (a readout after the next pattern's input has arrived).
+    fn start(&self) -> Result<Box<dyn Stepper + '_>> {
+        Ok(Box::new(stream::LsmStepper::new(self)?))
     }
 }
