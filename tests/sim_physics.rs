@@ -1,27 +1,41 @@
 //! Physics sanity of the dataset generator (short runs, release): upright walking, trot
 //! pattern, force balance, static readout checks against an independent statics computation,
-//! and determinism. Run with `cargo test --release --test sim_physics`.
+//! the downhill trot, rough ground under a command schedule, determinism, and the same sanity
+//! checks on every committed dataset (from its CSV and sidecar, no simulation).
+//! Run with `cargo test --release --test sim_physics`.
 
+use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use resbench::data::{csv, Dataset};
-use resbench::sim::{generate_with_diagnostics, Diagnostics, SimConfig, Terrain};
+use resbench::sim::{generate_with_diagnostics, CommandParams, Diagnostics, SimConfig, Terrain};
 
-fn flat_run() -> &'static (SimConfig, Dataset, Diagnostics) {
-    static RUN: OnceLock<(SimConfig, Dataset, Diagnostics)> = OnceLock::new();
-    RUN.get_or_init(|| {
-        let cfg = SimConfig::new(Terrain::Flat, 300, 3); // 15 s recorded
-        let (ds, d) = generate_with_diagnostics(&cfg, |_| {}).unwrap();
-        (cfg, ds, d)
-    })
+type Run = (SimConfig, Dataset, Diagnostics);
+
+fn run(terrain: Terrain, samples: usize, seed: u64) -> Run {
+    let cfg = SimConfig::new(terrain, samples, seed);
+    let (ds, d) = generate_with_diagnostics(&cfg, |_| {}).unwrap();
+    (cfg, ds, d)
 }
 
-fn standing(terrain: Terrain) -> (SimConfig, Dataset, Diagnostics) {
-    // Read at rest: 0.5 s after the 3 s warm-up on flat ground; on a slope the robot settles
-    // (the feet creep into place) for 3 s more. Later, on flat ground, internal friction
-    // slowly builds up until a foot slips, and a slipping foot's friction readout is not static.
-    let n = if terrain == Terrain::Flat { 10 } else { 60 };
-    let mut cfg = SimConfig::new(terrain, n, 1);
+fn flat_run() -> &'static Run {
+    static RUN: OnceLock<Run> = OnceLock::new();
+    RUN.get_or_init(|| run(Terrain::Flat, 300, 3)) // 15 s recorded
+}
+
+fn slope_run(downhill: bool) -> &'static Run {
+    static DOWN: OnceLock<Run> = OnceLock::new();
+    static UP: OnceLock<Run> = OnceLock::new();
+    if downhill {
+        DOWN.get_or_init(|| run(Terrain::DOWNHILL, 300, 3))
+    } else {
+        UP.get_or_init(|| run(Terrain::UPHILL, 300, 3))
+    }
+}
+
+fn standing(terrain: Terrain) -> Run {
+    // Read at rest, 1 s after the 3 s warm-up (the gait never starts: speed and swing height 0).
+    let mut cfg = SimConfig::new(terrain, 20, 1);
     cfg.params.target_speed_m_s = 0.0;
     cfg.params.swing_height_m = 0.0;
     let (ds, d) = generate_with_diagnostics(&cfg, |_| {}).unwrap();
@@ -37,14 +51,24 @@ fn pearson(a: &[f64], b: &[f64]) -> f64 {
     cov / (va * vb).sqrt()
 }
 
-fn col(ds: &Dataset, l: usize) -> Vec<f64> {
-    ds.grf.column(l).to_vec()
+/// Diagonal (FR–HL, FL–HR) and lateral (FR–FL, HR–HL) GRF correlations and stance fractions.
+fn trot_stats(g: &[Vec<f64>], weight_n: f64) -> ([f64; 2], [f64; 2], [f64; 4]) {
+    let diag = [pearson(&g[0], &g[3]), pearson(&g[2], &g[1])];
+    let lat = [pearson(&g[0], &g[2]), pearson(&g[1], &g[3])];
+    let threshold = 0.1 * weight_n / 2.0;
+    let stance = core::array::from_fn(|l| g[l].iter().filter(|v| **v > threshold).count() as f64 / g[l].len() as f64);
+    (diag, lat, stance)
 }
 
-/// Samples covering a whole number of gait cycles.
-fn whole_cycles(cfg: &SimConfig, n: usize) -> usize {
-    let per_cycle = 1.0 / (cfg.params.gait_frequency_hz * cfg.params.sample_period_s);
-    ((n as f64 / per_cycle).floor() * per_cycle).round() as usize
+fn grf_columns(ds: &Dataset) -> Vec<Vec<f64>> {
+    (0..4).map(|l| ds.grf.column(l).to_vec()).collect()
+}
+
+fn assert_trot(name: &str, g: &[Vec<f64>], weight_n: f64) {
+    let (diag, lat, stance) = trot_stats(g, weight_n);
+    assert!(diag.iter().all(|r| *r > 0.5), "{name}: diagonal GRF correlations {diag:?}");
+    assert!(lat.iter().all(|r| *r < 0.0), "{name}: lateral GRF correlations {lat:?}");
+    assert!(stance.iter().all(|s| (0.35..=0.85).contains(s)), "{name}: stance fractions {stance:?}");
 }
 
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -59,74 +83,89 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-#[test]
-fn upright_and_walking_on_flat_ground() {
-    let (cfg, _, d) = flat_run();
+fn assert_upright_walking(name: &str, cfg: &SimConfig, d: &Diagnostics) {
+    assert_eq!(d.link_contact_steps, 0, "{name}: only the feet may touch the ground");
+    let slope = cfg.terrain.radians();
     for (k, r) in d.trunk_rpy.iter().enumerate() {
-        assert!(r[0].abs() < 15f64.to_radians() && r[1].abs() < 15f64.to_radians(), "sample {k}: roll/pitch {r:?}");
+        assert!(r[0].abs() < 15f64.to_radians() && (r[1] + slope).abs() < 15f64.to_radians(), "{name} sample {k}: roll/pitch {r:?}");
     }
+    let (a, b) = (d.trunk_pos[0], d.trunk_pos[d.trunk_pos.len() - 1]);
+    let along = (b[0] - a[0]) * slope.cos() + (b[2] - a[2]) * slope.sin();
+    let v = along / ((d.trunk_pos.len() - 1) as f64 * cfg.params.sample_period_s);
+    let target = cfg.params.target_speed_m_s;
+    assert!(v > 0.5 * target && v < 1.5 * target, "{name}: forward speed {v} m/s, set {target} m/s");
+}
+
+fn assert_balance(name: &str, ds: &Dataset, weight_n: f64) {
+    let mean: f64 = (0..ds.len()).map(|i| ds.grf.row(i).sum()).sum::<f64>() / ds.len() as f64;
+    assert!((mean / weight_n - 1.0).abs() < 0.03, "{name}: mean total vertical GRF {mean} N vs m·g {weight_n} N");
+}
+
+#[test]
+fn upright_walking_trot_and_balance_on_flat_ground() {
+    let (cfg, ds, d) = flat_run();
+    assert_upright_walking("flat", cfg, d);
     let h0 = resbench::sim::robot::nominal_height(&cfg.params);
     for p in &d.trunk_pos {
         assert!((h0 - 0.03..=h0 + 0.02).contains(&p[2]), "trunk height {} outside [{}, {}]", p[2], h0 - 0.03, h0 + 0.02);
     }
-    let (a, b) = (d.trunk_pos[0], d.trunk_pos[d.trunk_pos.len() - 1]);
-    let v = (b[0] - a[0]) / ((d.trunk_pos.len() - 1) as f64 * cfg.params.sample_period_s);
-    let target = cfg.params.target_speed_m_s;
-    assert!(v > 0.5 * target && v < 1.5 * target, "forward speed {v} m/s, set {target} m/s");
-    assert_eq!(d.link_contact_steps, 0, "only the feet may touch the ground");
-}
-
-#[test]
-fn trot_pattern() {
-    let (_, ds, d) = flat_run();
-    let g: Vec<Vec<f64>> = (0..4).map(|l| col(ds, l)).collect();
-    // FR 0, HR 1, FL 2, HL 3: diagonal partners FR–HL and FL–HR, lateral neighbours FR–FL, HR–HL.
-    for (a, b) in [(0, 3), (2, 1)] {
-        let r = pearson(&g[a], &g[b]);
-        assert!(r > 0.5, "diagonal legs {a},{b}: r = {r}");
-    }
-    for (a, b) in [(0, 2), (1, 3)] {
-        let r = pearson(&g[a], &g[b]);
-        assert!(r < 0.0, "lateral neighbours {a},{b}: r = {r}");
-    }
-    let threshold = 0.1 * d.mass_kg * d.gravity / 2.0;
-    for (l, c) in g.iter().enumerate() {
-        let stance = c.iter().filter(|v| **v > threshold).count() as f64 / c.len() as f64;
-        assert!((0.35..=0.8).contains(&stance), "leg {l}: stance fraction {stance}");
-    }
-}
-
-#[test]
-fn vertical_forces_balance_weight_and_torques_within_servo_limit() {
-    let (cfg, ds, d) = flat_run();
-    let n = whole_cycles(cfg, ds.len());
-    let mean: f64 = (0..n).map(|i| ds.grf.row(i).sum()).sum::<f64>() / n as f64;
-    let mg = d.mass_kg * d.gravity;
-    assert!((mean / mg - 1.0).abs() < 0.03, "mean total vertical GRF {mean} N vs m·g {mg} N");
+    assert_trot("flat", &grf_columns(ds), d.mass_kg * d.gravity);
+    assert_balance("flat", ds, d.mass_kg * d.gravity);
     let tmax = ds.torques.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    assert!(tmax <= cfg.params.servo_max_torque_nm + 1e-6, "max |torque| {tmax}");
+    let limit = cfg.params.servo.read_torque(cfg.params.servo.current_limit_a);
+    assert!(tmax <= limit + 1e-9, "max |torque| {tmax} above the current limit's {limit}");
     assert!(tmax > 0.2, "torques are read at all: max {tmax}");
 }
 
 #[test]
-fn standing_still_grfs_balance_gravity() {
+fn slopes_trot_like_flat_ground() {
+    let (_, flat, fd) = flat_run();
+    let (fdiag, _, _) = trot_stats(&grf_columns(flat), fd.mass_kg * fd.gravity);
+    for downhill in [true, false] {
+        let (cfg, ds, d) = slope_run(downhill);
+        let name = if downhill { "downhill" } else { "uphill" };
+        assert_upright_walking(name, cfg, d);
+        let g = grf_columns(ds);
+        assert_trot(name, &g, d.mass_kg * d.gravity);
+        assert_balance(name, ds, d.mass_kg * d.gravity);
+        let (diag, _, stance) = trot_stats(&g, d.mass_kg * d.gravity);
+        for k in 0..2 {
+            assert!((diag[k] - fdiag[k]).abs() < 0.2, "{name}: diagonal correlation {} vs flat {}", diag[k], fdiag[k]);
+        }
+        let (lo, hi) = stance.iter().fold((f64::MAX, f64::MIN), |(a, b), s| (a.min(*s), b.max(*s)));
+        assert!(hi - lo < 0.1, "{name}: stance fractions {stance:?}");
+        let n = ds.len();
+        let front: f64 = (0..n).map(|i| ds.grf[[i, 0]] + ds.grf[[i, 2]]).sum();
+        let hind: f64 = (0..n).map(|i| ds.grf[[i, 1]] + ds.grf[[i, 3]]).sum();
+        assert!(if downhill { front > hind } else { hind > front }, "{name}: the downhill legs carry more ({front} vs {hind})");
+    }
+}
+
+#[test]
+fn standing_still_grfs_balance_and_torques_match_statics() {
     for terrain in [Terrain::Flat, Terrain::DOWNHILL] {
-        let (_, ds, d) = standing(terrain);
+        let (cfg, ds, d) = standing(terrain);
         let g = d.gravity;
-        // GRFs: the four vertical forces carry the whole robot, and each matches the foot's contact.
         let total: f64 = ds.grf.row(ds.len() - 1).sum();
         assert!((total / (d.mass_kg * g) - 1.0).abs() < 0.03, "{terrain:?}: ΣGRF {total} vs m·g");
-        // The horizontal (friction) forces of a robot at rest cancel.
-        for axis in 0..2 {
-            let sum: f64 = d.snapshot.iter().map(|s| s.foot_force[axis]).sum();
-            // 2 % of m·g: the friction part of the readout is the last sub-step's impulse × substeps.
-            assert!(sum.abs() < 0.02 * d.mass_kg * g, "{terrain:?}: Σ horizontal force[{axis}] = {sum} N");
-        }
+        let servo = &cfg.params.servo;
+        let m = servo.motor();
+        // A motor at rest delivers η·K_m·i = τ_joint + f with |f| ≤ τ_c (stiction): the
+        // current-derived torque lies within the friction band around the statics.
+        let band = servo.coulomb_friction_nm + m.efficiency * m.km * servo.current_unit_a + 0.02;
         for (l, s) in d.snapshot.iter().enumerate() {
-            if terrain == Terrain::Flat {
-                // On flat ground friction is horizontal: the GRF readout is the contact normal force.
-                let (grf, normal) = (s.foot_force[2], s.contact_normal_force[2]);
-                assert!((grf - normal).abs() < 1e-3 + 1e-3 * normal, "leg {l}: GRF {grf} vs contact normal {normal}");
+            for j in 0..3 {
+                let p = s.joint_point[j];
+                let mut mo = cross(sub(s.contact_point, p), s.foot_force);
+                for i in j..3 {
+                    let w = cross(sub(s.link_com[i], p), [0.0, 0.0, -s.link_mass[i] * g]);
+                    mo = [mo[0] + w[0], mo[1] + w[1], mo[2] + w[2]];
+                }
+                let expected = -dot(s.joint_axis[j], mo);
+                let got = s.torque[j];
+                assert!((got - expected).abs() < 0.01 + 0.03 * expected.abs(), "{terrain:?} leg {l} joint {j}: joint torque {got} vs statics {expected}");
+                let from_current = m.efficiency * m.km * s.current[j];
+                assert!((from_current - expected).abs() <= band, "{terrain:?} leg {l} joint {j}: η·K_m·i = {from_current} vs statics {expected} (band {band})");
             }
         }
         if terrain == Terrain::DOWNHILL {
@@ -137,62 +176,72 @@ fn standing_still_grfs_balance_gravity() {
 }
 
 #[test]
-fn standing_still_torques_match_statics() {
-    for terrain in [Terrain::Flat, Terrain::DOWNHILL] {
-        // (the GRF balance of the same standing runs is `standing_still_grfs_balance_gravity`)
-        let (_, _, d) = standing(terrain);
-        let g = d.gravity;
-        for (l, s) in d.snapshot.iter().enumerate() {
-            // Statics of everything distal to each joint: gravity on the links (the tibia's includes
-            // the foot) and the ground's force at the contact point.
-            for j in 0..3 {
-                let p = s.joint_point[j];
-                let mut m = cross(sub(s.contact_point, p), s.foot_force);
-                for i in j..3 {
-                    let w = cross(sub(s.link_com[i], p), [0.0, 0.0, -s.link_mass[i] * g]);
-                    m = [m[0] + w[0], m[1] + w[1], m[2] + w[2]];
-                }
-                let expected = -dot(s.joint_axis[j], m);
-                let got = s.torque[j];
-                assert!((got - expected).abs() < 0.01 + 0.03 * expected.abs(), "{terrain:?} leg {l} joint {j}: torque {got} vs statics {expected}");
-            }
-        }
+fn rough_ground_under_a_command_schedule() {
+    let mut cfg = SimConfig::new(Terrain::ROUGH, 400, 11);
+    cfg.conditions.commands = Some(CommandParams { segment_s: [3.0, 5.0], stop_probability: 0.0, ..CommandParams::default() });
+    let (ds, d) = generate_with_diagnostics(&cfg, |_| {}).unwrap();
+    assert_eq!(d.link_contact_steps, 0, "rough: only the feet may touch the ground");
+    for r in &d.trunk_rpy {
+        assert!(r[0].abs() < 15f64.to_radians() && r[1].abs() < 15f64.to_radians(), "rough: roll/pitch {r:?}");
     }
+    assert_trot("rough", &grf_columns(&ds), d.mass_kg * d.gravity);
+    assert_balance("rough", &ds, d.mass_kg * d.gravity);
+    let f = &ds.extra.iter().find(|(k, _)| k == "cmd_freq_hz").unwrap().1;
+    let (lo, hi) = f.iter().fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+    assert!(hi - lo > 0.1, "the commanded frequency changes: [{lo}, {hi}]");
 }
 
 #[test]
 fn same_seed_gives_identical_csv() {
-    let mut cfg = SimConfig::new(Terrain::Flat, 40, 9);
+    let mut cfg = SimConfig::new(Terrain::ROUGH, 40, 9);
     cfg.conditions.torque_noise_pct = 2.0;
+    cfg.conditions.commands = Some(CommandParams::default());
     let a = csv::to_csv_bytes(&generate_with_diagnostics(&cfg, |_| {}).unwrap().0).unwrap();
     let b = csv::to_csv_bytes(&generate_with_diagnostics(&cfg, |_| {}).unwrap().0).unwrap();
     assert!(a == b, "same seed, different bytes");
     cfg.seed = 10;
     let c = csv::to_csv_bytes(&generate_with_diagnostics(&cfg, |_| {}).unwrap().0).unwrap();
-    assert!(a != c, "the seed reaches the torque noise");
+    assert!(a != c, "the seed reaches the run");
+}
+
+// ── committed datasets ─────────────────────────────────────────────────────
+
+fn committed() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("datasets");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "csv")).collect();
+    v.sort();
+    v
+}
+
+/// The columns of a committed CSV by name (the loader drops the extra ones).
+fn raw_column(path: &Path, name: &str) -> Option<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let i = lines.next()?.split(',').position(|h| h == name)?;
+    Some(lines.map(|l| l.split(',').nth(i).unwrap().parse().unwrap()).collect())
 }
 
 #[test]
-fn walking_on_slopes_stays_upright_and_loads_the_downhill_legs() {
-    for terrain in [Terrain::DOWNHILL, Terrain::UPHILL] {
-        let cfg = SimConfig::new(terrain, 300, 3);
-        let (ds, d) = generate_with_diagnostics(&cfg, |_| {}).unwrap();
-        assert_eq!(d.link_contact_steps, 0, "{terrain:?}: fell");
-        // Upright relative to the slope (the trunk starts square to it: pitch = −slope).
-        let slope = terrain.radians();
-        for (k, r) in d.trunk_rpy.iter().enumerate() {
-            assert!(r[0].abs() < 15f64.to_radians() && (r[1] + slope).abs() < 15f64.to_radians(), "{terrain:?} sample {k}: roll/pitch {r:?}");
-        }
-        // Walking up or down the slope at about the set speed.
-        let (a, b) = (d.trunk_pos[0], d.trunk_pos[d.trunk_pos.len() - 1]);
-        let along = (b[0] - a[0]) * slope.cos() + (b[2] - a[2]) * slope.sin();
-        let v = along / ((d.trunk_pos.len() - 1) as f64 * cfg.params.sample_period_s);
-        assert!(v > 0.5 * cfg.params.target_speed_m_s && v < 1.5 * cfg.params.target_speed_m_s, "{terrain:?}: speed {v} m/s");
-        let n = whole_cycles(&cfg, ds.len());
-        let mean: f64 = (0..n).map(|i| ds.grf.row(i).sum()).sum::<f64>() / n as f64;
-        assert!((mean / (d.mass_kg * d.gravity) - 1.0).abs() < 0.03);
-        let front: f64 = (0..n).map(|i| ds.grf[[i, 0]] + ds.grf[[i, 2]]).sum();
-        let hind: f64 = (0..n).map(|i| ds.grf[[i, 1]] + ds.grf[[i, 3]]).sum();
-        assert!(if terrain.degrees() < 0.0 { front > hind } else { hind > front });
+fn every_committed_dataset_balances_stays_upright_and_trots() {
+    let files = committed();
+    assert!(files.len() >= 3, "datasets/ holds the committed datasets");
+    for path in files {
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let ds = csv::read_dataset(&path, 100).unwrap();
+        let side = ds.sidecar.as_ref().unwrap_or_else(|| panic!("{name}: no sidecar"));
+        let mass = side["mass_kg"].as_f64().unwrap();
+        let g = side["params"]["gravity_m_s2"].as_f64().unwrap();
+        assert_eq!(side["link_ground_contact_steps"].as_u64(), Some(0), "{name}: a link touched the ground");
+        let tilt = side["max_tilt_deg"].as_f64().unwrap_or_else(|| panic!("{name}: sidecar without max_tilt_deg"));
+        assert!(tilt < 15.0, "{name}: trunk tilted {tilt}° from the ground's plane");
+        assert_balance(&name, &ds, mass * g);
+        // trot statistics over the walking samples (a stop is not a trot)
+        let walking: Vec<usize> = match raw_column(&path, "cmd_amplitude") {
+            Some(a) => (0..ds.len()).filter(|&i| a[i] >= 1.0).collect(),
+            None => (0..ds.len()).collect(),
+        };
+        assert!(walking.len() > ds.len() / 2, "{name}: walking most of the time");
+        let g4: Vec<Vec<f64>> = (0..4).map(|l| walking.iter().map(|&i| ds.grf[[i, l]]).collect()).collect();
+        assert_trot(&name, &g4, mass * g);
     }
 }

@@ -189,6 +189,12 @@ pub fn to_csv_bytes(ds: &Dataset) -> Result<Vec<u8>> {
     for (c, name) in grf_columns().iter().enumerate() {
         columns.push(Column::new(name.as_str().into(), ds.grf.column(c).to_vec()));
     }
+    for (name, values) in &ds.extra {
+        if values.len() != ds.len() || required_columns().contains(name) {
+            return Err(Error::data(&ds.source, format!("extra column `{name}`: expected {} values and a name not among the required columns", ds.len())));
+        }
+        columns.push(Column::new(name.as_str().into(), values.clone()));
+    }
     let mut df = DataFrame::new_infer_height(columns).map_err(|e| Error::data(&ds.source, e.to_string()))?;
     let mut buf = Vec::new();
     CsvWriter::new(&mut buf)

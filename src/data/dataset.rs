@@ -19,6 +19,9 @@ pub struct Dataset {
     pub grf: Array2<f64>,
     /// The JSON sidecar (how the file was made), if there is one.
     pub sidecar: Option<serde_json::Value>,
+    /// Extra columns written after the required ones (name, one value per sample), e.g. the
+    /// simulator's commanded gait phase; reading ignores extra columns, so this is empty after a read.
+    pub extra: Vec<(String, Vec<f64>)>,
 }
 
 impl Dataset {
@@ -28,7 +31,7 @@ impl Dataset {
         assert_eq!(grf.ncols(), N_LEGS, "grf must have 4 columns");
         assert_eq!(t_s.len(), torques.nrows());
         assert_eq!(t_s.len(), grf.nrows());
-        Dataset { source: source.into(), t_s, torques, grf, sidecar: None }
+        Dataset { source: source.into(), t_s, torques, grf, sidecar: None, extra: Vec::new() }
     }
 
     /// Number of samples.
@@ -60,6 +63,7 @@ impl Dataset {
             torques: self.torques.slice(s![..n, ..]).to_owned(),
             grf: self.grf.slice(s![..n, ..]).to_owned(),
             sidecar: self.sidecar.clone(),
+            extra: self.extra.iter().map(|(k, v)| (k.clone(), v[..n.min(v.len())].to_vec())).collect(),
         }
     }
 }

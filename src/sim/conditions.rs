@@ -1,9 +1,9 @@
 //! Harder conditions, all off by default: they make the trot less periodic or the sensing less
-//! clean, so that the benchmark can separate models a clean periodic trot cannot (robot.md
-//! "The task's difficulty").
+//! clean, so that the benchmark can separate models a clean periodic trot cannot
+//! (docs/robot.md §5–7).
 //!
 //! - Torque sensor noise: each recorded torque sample gets independent Gaussian noise with
-//!   standard deviation σ = torque_noise_pct / 100 · servo_max_torque_nm (the servo's full
+//!   standard deviation σ = torque_noise_pct / 100 · servo.stall_torque_nm (the servo's full
 //!   scale). Only the recording is noisy; the robot is driven by its clean motors.
 //! - Gait-frequency and speed changes: the run is cut into segments of `change_interval_s`; each
 //!   segment after the first draws a frequency factor uniform in [1 − freq_change, 1 + freq_change]
@@ -13,6 +13,8 @@
 //! - Payload: extra mass on the trunk, kg (rapier scales the trunk's inertia with it).
 //! - Ground friction: replaces `SimParams::ground_friction` (the contact uses the smaller of
 //!   foot and ground coefficients).
+//! - Command schedule (commands.rs), friction patches (ground.rs), pushes and payload steps
+//!   (disturbances.rs): the realistic conditions of docs/robot.md §5–6.
 
 use std::f64::consts::PI;
 
@@ -21,6 +23,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
 use crate::reservoir::params::check;
+use super::commands::CommandParams;
+use super::disturbances::{PayloadSteps, Pushes};
+use super::ground::FrictionPatches;
 use crate::seed::{rng_sub, Purpose};
 
 /// Sub-stream of `Purpose::Sim` used for the frequency/speed schedule (the torque noise uses
@@ -43,11 +48,30 @@ pub struct Conditions {
     pub payload_kg: f64,
     /// Ground friction override (default none = `SimParams::ground_friction`, range [0.05, 10]).
     pub ground_friction: Option<f64>,
+    /// Command schedule (default none: the constant trot of `SimParams`).
+    pub commands: Option<CommandParams>,
+    /// Friction patches (default none: uniform friction).
+    pub friction_patches: Option<FrictionPatches>,
+    /// Random pushes on the trunk (default none).
+    pub pushes: Option<Pushes>,
+    /// Random payload steps (default none).
+    pub payload_steps: Option<PayloadSteps>,
 }
 
 impl Default for Conditions {
     fn default() -> Self {
-        Conditions { torque_noise_pct: 0.0, freq_change: 0.0, speed_change: 0.0, change_interval_s: 10.0, payload_kg: 0.0, ground_friction: None }
+        Conditions {
+            torque_noise_pct: 0.0,
+            freq_change: 0.0,
+            speed_change: 0.0,
+            change_interval_s: 10.0,
+            payload_kg: 0.0,
+            ground_friction: None,
+            commands: None,
+            friction_patches: None,
+            pushes: None,
+            payload_steps: None,
+        }
     }
 }
 
@@ -62,6 +86,18 @@ impl Conditions {
         if let Some(mu) = self.ground_friction {
             check::in_range("ground_friction", mu, 0.05, 10.0)?;
         }
+        if let Some(c) = &self.commands {
+            c.validate()?;
+        }
+        if let Some(f) = &self.friction_patches {
+            f.validate()?;
+        }
+        if let Some(p) = &self.pushes {
+            p.validate()?;
+        }
+        if let Some(p) = &self.payload_steps {
+            p.validate()?;
+        }
         Ok(())
     }
 
@@ -72,6 +108,10 @@ impl Conditions {
             && self.speed_change == 0.0
             && self.payload_kg == 0.0
             && self.ground_friction.is_none()
+            && self.commands.is_none()
+            && self.friction_patches.is_none()
+            && self.pushes.is_none()
+            && self.payload_steps.is_none()
     }
 }
 

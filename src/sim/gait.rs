@@ -1,23 +1,26 @@
 //! The trot: one phase oscillator, a stance/swing foot trajectory per leg, inverse kinematics
 //! to the 12 joint targets, an amplitude ramp-in and slow speed and heading trims
-//! (robot.md "Gait"; the joint angles follow from kinematics.rs).
+//! (docs/robot.md §5 Gait and commands; the joint angles follow from kinematics.rs).
 //!
 //! ```text
-//! φ̇ = f(t)                                  (cycles/s; f = gait_frequency_hz × schedule factor)
+//! φ̇ = f(t)                                  (cycles/s; f = commanded frequency × schedule factor)
 //! θ_l = frac(φ + ψ_l)                       leg phase; ψ = 0 for FR, HL and ½ for HR, FL
-//! a(t) = 0 while standing, then a smoothstep from 0 to 1 over ramp_s
-//! S_l = a · s · (1 ± d) · v* / f · β        stride length (+ left, − right); β = duty_factor
+//! a(t) = A(t) · (0 while standing, then a smoothstep from 0 to 1 over ramp_s); A = commanded amplitude
+//! S_l = a · s · (1 ± d) · v* / f · β        stride length (+ left, − right); β = commanded duty
 //! stance θ < β:  x = S/2 − S·θ/β,  z = 0                      (foot sweeps back on the ground)
-//! swing  θ ≥ β:  u = (θ−β)/(1−β),  x = −S/2 + S·(u − sin(2πu)/2π),  z = a·H·sin²(πu)
+//! swing  θ ≥ β:  u = (θ−β)/(1−β),  x = −S/2 + S·(u − sin(2πu)/2π),  z = a·H·sin(πu)
 //! (q₂, q₃) = IK(x, −h + z)                  hip1 = c₁ (constant)
 //! ```
+//!
+//! The swing height sin(πu) has a non-zero slope at both ends: the foot leaves the ground and
+//! comes down at a vertical speed πH/T_swing (≈ 0.2 m/s), so that touch-downs are impacts.
 //!
 //! Diagonal partners share a phase and the pairs are half a cycle apart: a trot, with both
 //! pairs on the ground for (2β − 1) of the cycle. In stance every foot moves backwards at
 //! S/(βT) = v*·s·(1 ± d) relative to its hip, so the trunk walks forward at about v* without
 //! the feet slipping; in swing the knee folds (the IK shortens the leg by z, clearance H) and
-//! hip2 brings the foot forward with zero velocity at lift-off and touch-down (the cycloid).
-//! Every target is slew-limited to the servo's no-load speed.
+//! hip2 brings the foot forward with zero horizontal velocity relative to the hip at lift-off and
+//! touch-down (the cycloid). Every target is slew-limited to the servo's no-load speed.
 //!
 //! Trims (documented controller, slower than the 0.53 s gait cycle):
 //! - pitch: the trunk pitch low-passed with τ_p = 0.5 s, p̄, shifts every foot target forward by
@@ -26,13 +29,15 @@
 //! - speed: v̄ is the forward trunk speed (along the ground's walking direction) low-passed with
 //!   time constant τ; after the ramp the stride scale s integrates ṡ = k_v (v* − v̄) / v*,
 //!   clamped to `stride_scale_range`.
-//! - heading: with yaw ψ, yaw rate ω and lateral offset y, the heading error
-//!   e = ψ + y / 0.5 m + k_ω ω is turned into a left/right stride difference
-//!   d = clamp(k_h e, ±heading_trim_max): a robot yawed to the left (e > 0) lengthens its left
-//!   strides and turns back right.
+//! - heading: with yaw ψ, yaw rate ω, lateral offset y and the commanded heading ψ_r and turn
+//!   rate ω_r, the heading error e = (ψ − ψ_r) + y / L + k_ω (ω − ω_r) (L = 0.5 m for the
+//!   constant trot, `commands.lateral_trim_m` under a command schedule) is turned into a
+//!   left/right stride difference d = clamp(k_h e, ±heading_trim_max): a robot yawed to the
+//!   left of its command (e > 0) lengthens its left strides and turns back right.
 
 use std::f64::consts::{PI, TAU};
 
+use super::commands::Command;
 use super::kinematics::LegGeometry;
 use super::params::SimParams;
 
@@ -67,8 +72,7 @@ pub fn foot_offset(theta: f64, duty: f64, stride: f64, height: f64) -> (f64, f64
         (stride * (0.5 - theta / duty), 0.0)
     } else {
         let u = (theta - duty) / (1.0 - duty);
-        let s = (PI * u).sin();
-        (stride * (-0.5 + u - (TAU * u).sin() / TAU), height * s * s)
+        (stride * (-0.5 + u - (TAU * u).sin() / TAU), height * (PI * u).sin())
     }
 }
 
@@ -126,33 +130,49 @@ impl Gait {
         x * x * (3.0 - 2.0 * x)
     }
 
-    /// Advance by one physics step `dt` at time `t` (end of the step), with frequency and
-    /// target-speed factors from the condition schedule, and update the targets.
-    pub fn step(&mut self, p: &SimParams, t: f64, dt: f64, freq_factor: f64, speed_factor: f64, fb: TrunkFeedback) {
-        let a = Self::envelope(p, t);
-        let f = p.gait_frequency_hz * freq_factor;
-        if a > 0.0 {
+    /// The constant command of `p` (the paper-like trot).
+    pub fn constant_command(p: &SimParams) -> Command {
+        Command {
+            speed_m_s: p.target_speed_m_s,
+            frequency_hz: p.gait_frequency_hz,
+            duty: p.duty_factor,
+            heading_rad: 0.0,
+            turn_rate_rad_s: 0.0,
+            amplitude: 1.0,
+        }
+    }
+
+    /// Advance by one physics step `dt` at time `t` (end of the step) under command `cmd`, with
+    /// frequency and target-speed factors from the condition schedule and lateral trim length
+    /// `lateral_m`, and update the targets.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(&mut self, p: &SimParams, t: f64, dt: f64, cmd: &Command, freq_factor: f64, speed_factor: f64, lateral_m: f64, fb: TrunkFeedback) {
+        let env = Self::envelope(p, t);
+        let a = env * cmd.amplitude;
+        let f = cmd.frequency_hz * freq_factor;
+        if env > 0.0 {
             self.phase = (self.phase + f * dt).fract();
         }
-        let target = p.target_speed_m_s * speed_factor;
+        let duty = cmd.duty;
+        let target = cmd.speed_m_s * speed_factor;
         self.speed_lp += (fb.forward_speed - self.speed_lp) * (dt / p.speed_trim_tau_s).min(1.0);
         self.pitch_lp += (fb.pitch - self.pitch_lp) * (dt / PITCH_TAU_S).min(1.0);
-        if a >= 1.0 {
+        if env >= 1.0 && cmd.amplitude > 0.5 {
             if target > 0.0 {
                 let [lo, hi] = p.stride_scale_range;
                 self.stride = (self.stride + p.speed_trim_gain * (target - self.speed_lp) / target * dt).clamp(lo, hi);
             }
-            let e = fb.yaw + fb.lateral / LATERAL_TRIM_M + p.yaw_rate_gain_s * fb.yaw_rate;
+            let e = (fb.yaw - cmd.heading_rad) + fb.lateral / lateral_m + p.yaw_rate_gain_s * (fb.yaw_rate - cmd.turn_rate_rad_s);
             self.diff = (p.heading_trim_gain * e).clamp(-p.heading_trim_max, p.heading_trim_max);
         }
-        let base = a * self.stride * target / f * p.duty_factor;
+        let base = a * self.stride * target / f * duty;
         let height = a * p.swing_height_m;
         let depth = self.geom.depth();
         let shift = p.pitch_compensation * depth * self.pitch_lp.sin();
-        let max_change = p.servo_max_speed_rad_s * dt;
+        let max_change = p.servo.no_load_speed_rad_s * dt;
         for l in 0..4 {
             let side = if l >= 2 { 1.0 + self.diff } else { 1.0 - self.diff };
-            let (x, z) = foot_offset(self.leg_phase(l), p.duty_factor, base * side, height);
+            let (x, z) = foot_offset(self.leg_phase(l), duty, base * side, height);
             let (q2, q3) = self.geom.inverse(x + shift, -depth + z);
             for (j, w) in [p.hip1_command_rad, q2, q3].iter().enumerate() {
                 let cur = &mut self.targets[3 * l + j];
@@ -190,18 +210,19 @@ mod tests {
     #[test]
     fn trot_phases_and_ramp() {
         let p = SimParams { speed_trim_gain: 0.0, heading_trim_gain: 0.0, ..SimParams::default() };
+        let cmd = Gait::constant_command(&p);
         let mut g = Gait::new(&p);
         let dt = 0.001;
         let mut t = 0.0;
         while t < p.stand_s {
             t += dt;
-            g.step(&p, t, dt, 1.0, 1.0, TrunkFeedback::default());
+            g.step(&p, t, dt, &cmd, 1.0, 1.0, LATERAL_TRIM_M, TrunkFeedback::default());
         }
         assert!(g.targets().iter().all(|v| v.abs() < 1e-9), "standing still before the ramp");
         let mut knee_range = [f64::MAX, f64::MIN];
         for _ in 0..3000 {
             t += dt;
-            g.step(&p, t, dt, 1.0, 1.0, TrunkFeedback::default());
+            g.step(&p, t, dt, &cmd, 1.0, 1.0, LATERAL_TRIM_M, TrunkFeedback::default());
             let tg = g.targets();
             // diagonal partners equal (FR = HL, HR = FL)
             assert!((tg[1] - tg[10]).abs() < 1e-9 && (tg[4] - tg[7]).abs() < 1e-9);

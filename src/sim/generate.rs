@@ -1,25 +1,34 @@
-//! `generate`: run the robot and record a dataset (DESIGN.md "Dataset schema").
+//! `generate`: run the robot and record a dataset (docs/robot.md §7 Datasets).
 //!
 //! Time line: t = 0 the robot is placed `CLEARANCE_M` above the ground in its nominal pose;
 //! it stands for `stand_s`, ramps the gait in over `ramp_s`, and everything before `warmup_s`
 //! is dropped. Sample k (k = 0 … n−1) is taken at simulated time warmup_s + (k+1)·Δ, from the
 //! window of the Δ / dt physics steps before it, and written with t_s = k·Δ.
 //!
+//! Every physics step: the gait turns the command into 12 joint goals; each servo model reads
+//! its joint angle and speed, runs its position loop and motor side and applies its gear torque
+//! to the child link (+) and the parent (−); pushes act on the trunk; rapier steps.
+//!
 //! Deterministic: the physics runs single-threaded with rapier's `enhanced-determinism`, and
-//! the only randomness (torque noise, frequency/speed schedule) comes from `seed` through
-//! `seed::rng(seed, Purpose::Sim)` and its sub-stream `conditions::SCHEDULE_STREAM`. Same
-//! config → byte-identical CSV.
+//! every random draw (torque noise, schedules, rough ground, friction patches, disturbances)
+//! comes from `seed` through `seed::rng(seed, Purpose::Sim)` and its numbered sub-streams.
+//! Same config → byte-identical CSV.
 
 use ndarray::{Array1, Array2};
 use rand_distr::{Distribution, Normal};
 use rapier3d::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::commands::CommandSchedule;
 use super::conditions::{Conditions, Schedule};
-use super::gait::{Gait, TrunkFeedback};
+use super::diagnostics::{ground_contacts, roll_pitch_yaw, sidecar, snapshot, v3, Diagnostics};
+use super::disturbances::Disturbances;
+use super::gait::{Gait, TrunkFeedback, LATERAL_TRIM_M};
+use super::ground::{rough_extent, GroundHooks};
 use super::params::SimParams;
 use super::robot::{self, Robot};
-use super::sensors::{self, Reading, Sampling, Window};
+use super::sensors::{self, SamplingSpec, Window};
+use super::servo::Servo;
 use super::terrain::Terrain;
 use crate::data::Dataset;
 use crate::error::{Error, Result};
@@ -31,28 +40,31 @@ pub const CLEARANCE_M: f64 = 0.002;
 pub const RAPIER_VERSION: &str = "0.36.1";
 /// Most samples one run may produce (≈ 14 simulated hours at 50 ms).
 pub const MAX_SAMPLES: usize = 1_000_000;
+/// The extra CSV columns: the commanded gait phase of FR (and HL), cycles in [0, 1), and the
+/// command (speed m/s, frequency Hz, turn rate rad/s, duty, amplitude).
+pub const EXTRA_COLUMNS: [&str; 6] = ["cmd_phase", "cmd_speed_m_s", "cmd_freq_hz", "cmd_turn_rad_s", "cmd_duty", "cmd_amplitude"];
 
 /// Everything that determines a dataset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SimConfig {
     /// Robot, servo, gait and integrator figures.
     pub params: SimParams,
-    /// Harder conditions (all off by default).
+    /// Harder and realistic conditions (all off by default).
     pub conditions: Conditions,
     /// The ground.
     pub terrain: Terrain,
     /// Number of samples recorded after the warm-up.
     pub samples: usize,
-    /// Master seed (torque noise and the frequency/speed schedule).
+    /// Master seed (every random draw of the run).
     pub seed: u64,
-    /// Window mean or instantaneous sampling.
-    pub sampling: Sampling,
+    /// Window mean or instantaneous sampling, per channel kind.
+    pub sampling: SamplingSpec,
 }
 
 impl SimConfig {
     /// Defaults for `terrain`, `samples`, `seed`.
     pub fn new(terrain: Terrain, samples: usize, seed: u64) -> Self {
-        SimConfig { params: SimParams::default(), conditions: Conditions::default(), terrain, samples, seed, sampling: Sampling::Mean }
+        SimConfig { params: SimParams::default(), conditions: Conditions::default(), terrain, samples, seed, sampling: SamplingSpec::default() }
     }
 
     /// Check everything before running.
@@ -69,65 +81,30 @@ impl SimConfig {
     pub fn duration_s(&self) -> f64 {
         self.params.warmup_s + self.samples as f64 * self.params.sample_period_s
     }
+
+    /// How far along +x the robot may walk, m (sizes rough ground).
+    pub fn walk_length_m(&self) -> f64 {
+        let v = match &self.conditions.commands {
+            Some(c) => c.speed_m_s[1],
+            None => self.params.target_speed_m_s,
+        };
+        let top = v * (1.0 + self.conditions.speed_change) * self.params.stride_scale_range[1];
+        top * self.duration_s() + 1.0
+    }
 }
 
-/// The static-balance inputs of one leg at the end of a run (world frame, SI units).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct LegSnapshot {
-    /// hip1, hip2, knee joint points.
-    pub joint_point: [[f64; 3]; 3],
-    /// hip1, hip2, knee joint axes (unit, as fixed in the parent).
-    pub joint_axis: [[f64; 3]; 3],
-    /// Centres of mass of hip link, femur, tibia.
-    pub link_com: [[f64; 3]; 3],
-    /// Masses of hip link, femur, tibia, kg.
-    pub link_mass: [f64; 3],
-    /// Centre of the foot sphere, m.
-    pub foot_centre: [f64; 3],
-    /// Point of the foot sphere touching the ground (centre − radius · ground normal), m.
-    pub contact_point: [f64; 3],
-    /// The ground's whole contact force on the foot (normal + friction, the GRF readout), N.
-    pub foot_force: [f64; 3],
-    /// The last step's torque readout of hip1, hip2, knee (on the child, about +axis), N·m.
-    pub torque: [f64; 3],
-    /// The ground contact's normal force on the foot (pair total impulse / dt), N.
-    pub contact_normal_force: [f64; 3],
-}
-
-/// What the tests and the sidecar need to know about a run, beside the dataset.
-#[derive(Debug, Clone, Default)]
-pub struct Diagnostics {
-    /// Trunk centre position at each sample, world, m.
-    pub trunk_pos: Vec<[f64; 3]>,
-    /// Trunk roll, pitch, yaw at each sample (ZYX, world), rad.
-    pub trunk_rpy: Vec<[f64; 3]>,
-    /// Speed-trim stride scale at each sample.
-    pub stride_scale: Vec<f64>,
-    /// Vertical component of each foot's contact normal force, window-mean at each sample, N.
-    pub contact_normal_z: Vec<[f64; 4]>,
-    /// Recorded physics steps in which a collider other than a foot touched the ground.
-    pub link_contact_steps: usize,
-    /// Physics steps recorded.
-    pub recorded_steps: usize,
-    /// Total robot mass with payload, kg.
-    pub mass_kg: f64,
-    /// Gravity, m/s².
-    pub gravity: f64,
-    /// Static-balance inputs per leg at the last step.
-    pub snapshot: [LegSnapshot; 4],
-}
-
-fn v3(v: Vec3) -> [f64; 3] {
-    [v.x as f64, v.y as f64, v.z as f64]
-}
-
-/// Roll, pitch, yaw (ZYX) of a rotation.
-pub fn roll_pitch_yaw(q: Rotation) -> [f64; 3] {
-    let (x, y, z) = (q * Vec3::X, q * Vec3::Y, q * Vec3::Z);
-    let roll = (y.z as f64).atan2(z.z as f64);
-    let pitch = (-(x.z as f64)).clamp(-1.0, 1.0).asin();
-    let yaw = (x.y as f64).atan2(x.x as f64);
-    [roll, pitch, yaw]
+/// One joint's angle q, speed q̇ and world axis.
+fn joint_state(world: &PhysicsWorld, h: ImpulseJointHandle) -> (f64, f64, Vec3) {
+    let Some(j) = world.impulse_joints.get(h) else { return (0.0, 0.0, Vec3::X) };
+    let (b1, b2) = (&world.bodies[j.body1()], &world.bodies[j.body2()]);
+    let r1 = *b1.rotation() * j.data.local_frame1.rotation;
+    let r2 = *b2.rotation() * j.data.local_frame2.rotation;
+    let rel = r1.inverse() * r2;
+    let half = (rel.x as f64).clamp(-1.0, 1.0).asin();
+    let q = if rel.w < 0.0 { -2.0 * half } else { 2.0 * half };
+    let axis = r1 * Vec3::X;
+    let qdot = axis.dot(b2.angvel() - b1.angvel()) as f64;
+    (q, qdot, axis)
 }
 
 /// Generate a dataset; `progress` is called with the number of samples done.
@@ -142,161 +119,158 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
     let c = &cfg.conditions;
     let mut world = PhysicsWorld::new();
     world.gravity = Vec3::new(0.0, 0.0, -p.gravity_m_s2 as f32);
-    world.integration_parameters.dt = p.dt_s as f32;
-    world.integration_parameters.num_solver_iterations = p.substeps;
-    world.integration_parameters.num_internal_pgs_iterations = p.pgs_iterations;
-    world.integration_parameters.warmstart_joints = p.warmstart_joints;
+    let ip = &mut world.integration_parameters;
+    ip.dt = p.dt_s as f32;
+    ip.num_solver_iterations = p.substeps;
+    ip.num_internal_pgs_iterations = p.pgs_iterations;
+    ip.warmstart_joints = p.warmstart_joints;
+    ip.static_contact_softness = SpringCoefficients::new(p.foot_contact_hz as f32, p.foot_contact_damping_ratio as f32);
     // A recycled contact keeps stale user-facing impulses: the GRF readout needs fresh ones.
-    world.integration_parameters.contact_recycling = false;
+    ip.contact_recycling = false;
     let friction = c.ground_friction.unwrap_or(p.ground_friction);
-    let robot = robot::build(&mut world, p, cfg.terrain, c.payload_kg, friction, CLEARANCE_M);
+    let length = cfg.walk_length_m();
+    let robot = robot::build(&mut world, p, cfg.terrain, cfg.seed, length, c.payload_kg, friction, CLEARANCE_M);
+    let hooks = GroundHooks { patches: c.friction_patches.map(|f| (f, cfg.seed)), foot_friction: p.foot_friction };
     let forward = Rotation::from_axis_angle(Vec3::Y, cfg.terrain.pitch_about_y() as f32) * Vec3::X;
 
     let mut gait = Gait::new(p);
     let schedule = Schedule::new(c, cfg.seed, cfg.duration_s());
+    let (commands, lateral_m) = match &c.commands {
+        Some(cp) => (
+            CommandSchedule::draw(cp, cfg.seed, cfg.duration_s(), p.warmup_s, (p.target_speed_m_s, p.gait_frequency_hz, p.duty_factor)),
+            cp.lateral_trim_m,
+        ),
+        None => (CommandSchedule::constant(p.target_speed_m_s, p.gait_frequency_hz, p.duty_factor), LATERAL_TRIM_M),
+    };
+    let disturbances = Disturbances::draw(c.pushes.as_ref(), c.payload_steps.as_ref(), cfg.seed, p.warmup_s, cfg.duration_s());
     let mut noise_rng = rng(cfg.seed, Purpose::Sim);
-    let sigma = c.torque_noise_pct / 100.0 * p.servo_max_torque_nm;
+    let sigma = c.torque_noise_pct / 100.0 * p.servo.stall_torque_nm;
     let noise = Normal::new(0.0, sigma.max(0.0)).map_err(|e| Error::param("torque_noise_pct", c.torque_noise_pct, &e.to_string()))?;
+    let motor = p.servo.motor();
+    let mut servos = [Servo::at(0.0); 12];
+    let mut payload = c.payload_kg;
 
     let sps = p.steps_per_sample();
+    let reads = sensors::bus_read_steps(sps, p.servo.bus_read_interval_s, p.dt_s);
     let warm_steps = (p.warmup_s / p.dt_s).round() as usize;
     let total_steps = warm_steps + cfg.samples * sps;
     let n = cfg.samples;
     let mut torques = Array2::<f64>::zeros((n, 12));
     let mut grf = Array2::<f64>::zeros((n, 4));
+    let mut extra: Vec<Vec<f64>> = vec![Vec::with_capacity(n); EXTRA_COLUMNS.len()];
     let mut diag = Diagnostics {
         trunk_pos: Vec::with_capacity(n),
         trunk_rpy: Vec::with_capacity(n),
         stride_scale: Vec::with_capacity(n),
         contact_normal_z: Vec::with_capacity(n),
+        mass_at_sample: Vec::with_capacity(n),
+        amplitude: Vec::with_capacity(n),
         mass_kg: robot.mass_kg,
         gravity: p.gravity_m_s2,
         ..Diagnostics::default()
     };
-    let (stiff, damp) = (p.servo_stiffness_nm_per_rad as f32, p.servo_damping_nms_per_rad as f32);
+    let (x_range, half_width) = rough_extent(length);
     let mut window = Window::default();
     let mut contact_sum = [0.0f64; 4];
+    let mut currents = [0.0f64; 12];
     let mut k = 0usize;
     for step in 1..=total_steps {
         let t = step as f64 * p.dt_s;
         let trunk = &world.bodies[robot.trunk];
         let rpy = roll_pitch_yaw(*trunk.rotation());
+        let pos = trunk.translation();
+        if matches!(cfg.terrain, Terrain::Rough { .. }) && !((x_range[0] as f32..x_range[1] as f32).contains(&pos.x) && pos.y.abs() < half_width as f32) {
+            return Err(Error::numerical("sim::generate", format!("the robot left the rough ground at t = {t:.2} s (x = {:.2} m, y = {:.2} m)", pos.x, pos.y)));
+        }
         let fb = TrunkFeedback {
             forward_speed: trunk.linvel().dot(forward) as f64,
             yaw: rpy[2],
             pitch: rpy[1],
             yaw_rate: trunk.angvel().z as f64,
-            lateral: trunk.translation().y as f64,
+            lateral: pos.y as f64,
         };
         let (ff, vf) = schedule.at(t);
-        gait.step(p, t, p.dt_s, ff, vf, fb);
+        let cmd = commands.at(t);
+        gait.step(p, t, p.dt_s, &cmd, ff, vf, lateral_m, fb);
+        // servos: read the joints, run the loops, apply the gear torques
+        let mut applied = [(Vec3::ZERO, 0.0f64); 12];
         for (leg, handles) in robot.legs.iter().enumerate() {
             for (j, h) in handles.joints.iter().enumerate() {
-                if let Some(joint) = world.impulse_joints.get_mut(*h, false) {
-                    joint.data.set_motor_position(JointAxis::AngX, gait.targets()[3 * leg + j] as f32, stiff, damp);
-                }
+                let i = 3 * leg + j;
+                let (q, qdot, axis) = joint_state(&world, *h);
+                servos[i].step(&p.servo, &motor, gait.targets()[i], q, qdot, p.dt_s);
+                currents[i] = servos[i].current;
+                applied[i] = (axis, servos[i].gear_torque);
             }
         }
-        world.step();
+        world.bodies[robot.trunk].reset_torques(false);
+        for handles in &robot.legs {
+            for b in handles.links {
+                world.bodies[b].reset_torques(false);
+            }
+        }
+        for (leg, handles) in robot.legs.iter().enumerate() {
+            for j in 0..3 {
+                let (axis, tau) = applied[3 * leg + j];
+                let torque = axis * tau as f32;
+                world.bodies[handles.links[j]].add_torque(torque, true);
+                world.bodies[handles.parents[j]].add_torque(-torque, true);
+            }
+        }
+        let push = disturbances.push_at(t);
+        let trunk = &mut world.bodies[robot.trunk];
+        trunk.reset_forces(false);
+        trunk.add_force(Vec3::new(push[0] as f32, push[1] as f32, 0.0), true);
+        let m = disturbances.payload_at(t, c.payload_kg);
+        if m != payload {
+            payload = m;
+            trunk.set_additional_mass(m as f32, true);
+        }
+        world.step_with_events(&hooks, &());
         if !world.quarantine().is_empty() {
             return Err(Error::numerical("sim::generate", format!("the physics state became non-finite at t = {t:.3} s")));
         }
         if step <= warm_steps {
             continue;
         }
-        let reading = sensors::read(&world, &robot, p.dt_s, p.substeps);
-        window.push(&reading);
+        window.push(&currents, &sensors::read_grf(&world, &robot, p.dt_s, p.substeps), &reads);
         diag.recorded_steps += 1;
         if ground_contacts(&world, &robot, p.dt_s, &mut contact_sum) {
             diag.link_contact_steps += 1;
         }
         if (step - warm_steps) % sps == 0 {
-            let s: Reading = window.take(cfg.sampling);
+            let s = window.take(cfg.sampling, &p.servo);
             for (i, v) in s.torque.iter().enumerate() {
                 torques[[k, i]] = if sigma > 0.0 { v + noise.sample(&mut noise_rng) } else { *v };
             }
             for (i, v) in s.grf.iter().enumerate() {
                 grf[[k, i]] = *v;
             }
+            for (col, v) in extra.iter_mut().zip([gait.leg_phase(0), cmd.speed_m_s * vf, cmd.frequency_hz * ff, cmd.turn_rate_rad_s, cmd.duty, cmd.amplitude]) {
+                col.push(v);
+            }
             let trunk = &world.bodies[robot.trunk];
             diag.trunk_pos.push(v3(trunk.translation()));
             diag.trunk_rpy.push(roll_pitch_yaw(*trunk.rotation()));
             diag.stride_scale.push(gait.stride_scale());
             diag.contact_normal_z.push(contact_sum.map(|v| v / sps as f64));
+            diag.mass_at_sample.push(robot.mass_kg - c.payload_kg + payload);
+            diag.amplitude.push(cmd.amplitude);
             contact_sum = [0.0; 4];
             k += 1;
             progress(k);
         }
     }
     let normal = Rotation::from_axis_angle(Vec3::Y, cfg.terrain.pitch_about_y() as f32) * Vec3::Z;
-    diag.snapshot = core::array::from_fn(|leg| snapshot(&world, &robot, leg, p, normal));
+    diag.snapshot = core::array::from_fn(|leg| snapshot(&world, &robot, &servos, leg, p, normal));
     let t_s = Array1::from_shape_fn(n, |i| i as f64 * p.sample_period_s);
     let mut ds = Dataset::new(format!("resbench simulate ({})", cfg.terrain.label()), t_s, torques, grf);
-    ds.sidecar = Some(sidecar(cfg, &diag));
+    ds.extra = EXTRA_COLUMNS.iter().map(|s| s.to_string()).zip(extra).collect();
+    ds.sidecar = Some(sidecar(cfg, &diag, &EXTRA_COLUMNS));
     Ok((ds, diag))
 }
 
-/// Add each foot's vertical contact normal force to `sum`; true if any other collider touches
-/// the ground (a contact point at distance ≤ 0).
-fn ground_contacts(world: &PhysicsWorld, robot: &Robot, dt: f64, sum: &mut [f64; 4]) -> bool {
-    let mut link_contact = false;
-    for pair in world.contact_pairs_with(robot.ground) {
-        let other = if pair.collider1 == robot.ground { pair.collider2 } else { pair.collider1 };
-        if let Some(leg) = robot.legs.iter().position(|l| l.foot_collider == other) {
-            sum[leg] += (pair.total_impulse().z as f64).abs() / dt;
-        } else if pair.manifolds().iter().any(|m| m.points.iter().any(|pt| pt.dist <= 0.0)) {
-            link_contact = true;
-        }
-    }
-    link_contact
-}
-
-fn snapshot(world: &PhysicsWorld, robot: &Robot, leg: usize, p: &SimParams, ground_normal: Vec3) -> LegSnapshot {
-    let h = &robot.legs[leg];
-    let mut s = LegSnapshot::default();
-    for j in 0..3 {
-        if let Some(joint) = world.impulse_joints.get(h.joints[j]) {
-            let parent = &world.bodies[joint.body1()];
-            let f1 = joint.data.local_frame1;
-            s.joint_point[j] = v3(parent.position().transform_point(f1.translation));
-            s.joint_axis[j] = v3(*parent.rotation() * (f1.rotation * Vec3::X));
-        }
-        let b = &world.bodies[h.links[j]];
-        s.link_com[j] = v3(b.center_of_mass());
-        s.link_mass[j] = b.mass() as f64;
-        s.torque[j] = sensors::joint_torque(world, robot, leg, j, p.dt_s, p.substeps);
-    }
-    let centre = world.bodies[h.links[2]].position().transform_point(h.foot_local);
-    s.foot_centre = v3(centre);
-    s.contact_point = v3(centre - ground_normal * p.foot_radius_m as f32);
-    s.foot_force = v3(sensors::foot_force(world, robot, leg, p.dt_s, p.substeps));
-    if let Some(pair) = world.contact_pair(robot.ground, h.foot_collider) {
-        let sign = if pair.collider1 == robot.ground { 1.0 } else { -1.0 };
-        s.contact_normal_force = v3(pair.total_impulse() * (sign / p.dt_s) as f32);
-    }
-    s
-}
-
-fn sidecar(cfg: &SimConfig, diag: &Diagnostics) -> serde_json::Value {
-    serde_json::json!({
-        "generator": "resbench simulate",
-        "version": env!("CARGO_PKG_VERSION"),
-        "physics": format!("rapier3d {RAPIER_VERSION} (f32, enhanced-determinism, single-threaded)"),
-        "robot": "Lilibot-like quadruped, 13 bodies, 12 ForceBased position servos, sphere feet on the tibiae",
-        "terrain": cfg.terrain,
-        "slope_deg": cfg.terrain.degrees(),
-        "samples": cfg.samples,
-        "sample_period_s": cfg.params.sample_period_s,
-        "seed": cfg.seed,
-        "sampling": cfg.sampling,
-        "torque_readout": sensors::TORQUE_READOUT,
-        "grf_readout": sensors::GRF_READOUT,
-        "torque_sign": "torque the servo applies to the child link about the joint's +axis (hip1 +x, hip2/knee +y of the trunk)",
-        "leg_order": ["FR", "HR", "FL", "HL"],
-        "warmup_dropped_s": cfg.params.warmup_s,
-        "mass_kg": diag.mass_kg,
-        "link_ground_contact_steps": diag.link_contact_steps,
-        "params": cfg.params,
-        "conditions": cfg.conditions,
-    })
+/// The robot as built (for tests that need its handles).
+pub fn build_robot(world: &mut PhysicsWorld, cfg: &SimConfig) -> Robot {
+    robot::build(world, &cfg.params, cfg.terrain, cfg.seed, cfg.walk_length_m(), cfg.conditions.payload_kg, cfg.params.ground_friction, CLEARANCE_M)
 }

@@ -1,12 +1,15 @@
-//! Every figure of the simulated robot, its servos, its gait and the integrator, in one struct.
+//! Every figure of the simulated robot, its servos, its feet, its gait and the integrator, in
+//! one struct (docs/robot.md §1 Robot, §4 Feet and contact, §5 Gait and commands; the servo's
+//! own figures are `servo::ServoParams`, §2).
 //!
 //! Each field says its default, its unit and where the figure comes from: a published value
-//! (robot.md "Lilibot" table: Sun, Xiong, Dai, Manoonpong 2020; the XM430-W350 data sheet), the
-//! verified rapier recipe (robot.md "rapier3d 0.36"), or "estimate" (from public parts lists and
+//! (the Lilibot paper: Sun, Xiong, Dai, Manoonpong 2020; the XM430-W350 data sheet and
+//! e-manual), a figure checked on this simulator, or "estimate" (from public parts lists and
 //! photos, not published). The sidecar of every generated dataset records the whole struct.
 
 use serde::{Deserialize, Serialize};
 
+use super::servo::ServoParams;
 use crate::error::{Error, Result};
 use crate::reservoir::params::check;
 
@@ -55,15 +58,17 @@ pub struct SimParams {
     /// follows from "foot below hip2". Joint angle 0 of hip2 and knee is this nominal pose.
     pub nominal_femur_angle_rad: f64,
 
-    // ── servos (Dynamixel XM430-W350-R) ─────────────────────────────────────
-    /// Stall torque = motor torque limit (default 4.1 N·m at 12 V; data sheet).
-    pub servo_max_torque_nm: f64,
-    /// No-load speed = slew limit of the position command (default 4.8 rad/s = 46 rpm; data sheet).
-    pub servo_max_speed_rad_s: f64,
-    /// Position-control stiffness of the ForceBased motor (default 20 N·m/rad; the verified recipe).
-    pub servo_stiffness_nm_per_rad: f64,
-    /// Position-control damping (default 0.1 N·m·s/rad; the verified recipe; keep 0.05–0.2).
-    pub servo_damping_nms_per_rad: f64,
+    // ── servos (Dynamixel XM430-W350-R) and feet ────────────────────────────
+    /// The 12 servos' figures (docs/robot.md §2).
+    pub servo: ServoParams,
+    /// Natural frequency of the rubber foot's contact spring, rapier's contact softness for
+    /// contacts with the fixed ground (default 40 Hz; estimate: with a quarter of the robot's
+    /// mass, 0.63 kg, a stiffness of ≈ 40 kN/m, 0.15 mm of static compression; rapier's own
+    /// default is 60 Hz).
+    pub foot_contact_hz: f64,
+    /// Damping ratio of the foot's contact spring (default 1.0: critically damped rubber,
+    /// estimate; rapier's default is 10, which makes a touch-down a slow sink without impact).
+    pub foot_contact_damping_ratio: f64,
 
     // ── gait (open-loop trot) ───────────────────────────────────────────────
     /// Trot frequency (default 1.9 Hz, period 526.3 ms: not a multiple of the sample period;
@@ -79,10 +84,10 @@ pub struct SimParams {
     pub hip1_command_rad: f64,
     /// Time standing still before the gait starts (default 0.5 s; estimate).
     pub stand_s: f64,
-    /// Amplitude ramp-in duration after standing (default 1.0 s; robot.md "Gait").
+    /// Amplitude ramp-in duration after standing (default 1.0 s; estimate).
     pub ramp_s: f64,
     /// Target forward speed, sets the stride S = v*·β/f (default 0.08 m/s, range [0, 0.3];
-    /// estimate: robot.md's ≈ 0.1 m/s). 0 makes the robot stand still.
+    /// estimate: the lab's open-loop trot walks at ≈ 0.1 m/s). 0 makes the robot stand still.
     pub target_speed_m_s: f64,
     /// Integral gain of the speed trim on the stride scale, per relative speed error
     /// (default 0.2 s⁻¹; estimate). 0 disables the trim.
@@ -104,9 +109,9 @@ pub struct SimParams {
     pub yaw_rate_gain_s: f64,
 
     // ── integrator and sampling ─────────────────────────────────────────────
-    /// Physics time step (default 0.001 s; the verified recipe: 5 ms collapses).
+    /// Physics time step (default 0.001 s; checked on this simulator: 5 ms collapses through the ground, docs/robot.md §1).
     pub dt_s: f64,
-    /// rapier sub-steps per step, `num_solver_iterations` (default 4; the verified recipe).
+    /// rapier sub-steps per step, `num_solver_iterations` (default 4; docs/robot.md §1).
     pub substeps: usize,
     /// PGS iterations per sub-step, `num_internal_pgs_iterations` (default 2, range [1, 16];
     /// rapier's default 1 leaves the 5-link joint chains visibly unconverged).
@@ -144,10 +149,9 @@ impl Default for SimParams {
             foot_friction: 0.8,
             ground_friction: 0.8,
             nominal_femur_angle_rad: 0.6,
-            servo_max_torque_nm: 4.1,
-            servo_max_speed_rad_s: 4.8,
-            servo_stiffness_nm_per_rad: 20.0,
-            servo_damping_nms_per_rad: 0.1,
+            servo: ServoParams::default(),
+            foot_contact_hz: 40.0,
+            foot_contact_damping_ratio: 1.0,
             gait_frequency_hz: 1.9,
             duty_factor: 0.5,
             swing_height_m: 0.015,
@@ -204,9 +208,7 @@ impl SimParams {
             ("link_radius_m", self.link_radius_m),
             ("hip_x_m", self.hip_x_m),
             ("hip_y_m", self.hip_y_m),
-            ("servo_max_torque_nm", self.servo_max_torque_nm),
-            ("servo_max_speed_rad_s", self.servo_max_speed_rad_s),
-            ("servo_stiffness_nm_per_rad", self.servo_stiffness_nm_per_rad),
+            ("foot_contact_hz", self.foot_contact_hz),
             ("gait_frequency_hz", self.gait_frequency_hz),
             ("speed_trim_tau_s", self.speed_trim_tau_s),
             ("gravity_m_s2", self.gravity_m_s2),
@@ -217,7 +219,7 @@ impl SimParams {
             check::positive(&format!("trunk_size_m[{name}]"), *v)?;
         }
         for (name, v) in [
-            ("servo_damping_nms_per_rad", self.servo_damping_nms_per_rad),
+            ("foot_contact_damping_ratio", self.foot_contact_damping_ratio),
             ("hip_lateral_offset_m", self.hip_lateral_offset_m),
             ("yaw_rate_gain_s", self.yaw_rate_gain_s),
             ("stand_s", self.stand_s),
@@ -229,6 +231,8 @@ impl SimParams {
         ] {
             check::non_negative(name, v)?;
         }
+        self.servo.validate()?;
+        check::in_range("foot_contact_hz", self.foot_contact_hz, 1.0, 1000.0)?;
         check::in_range("foot_friction", self.foot_friction, 0.0, 10.0)?;
         check::in_range("ground_friction", self.ground_friction, 0.0, 10.0)?;
         check::in_range("nominal_femur_angle_rad", self.nominal_femur_angle_rad, -1.2, 1.2)?;

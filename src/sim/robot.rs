@@ -1,9 +1,9 @@
-//! The Lilibot-like robot as rapier bodies and joints (robot.md "Lilibot" and "rapier3d 0.36").
+//! The Lilibot-like robot as rapier bodies and joints (docs/robot.md §1 Robot, §4 Feet and contact).
 //!
 //! 13 bodies: the trunk box and, per leg, hip link, femur and tibia; the foot sphere is a second
-//! collider of the tibia body (its mass adds to the tibia's). Per leg three revolute impulse
-//! joints with ForceBased position motors (hip1 about the trunk's x axis, hip2 and knee about
-//! its y axis). The GRF is read from the foot's ground contact (sensors.rs): a separate foot
+//! collider of the tibia body (its mass adds to the tibia's). Per leg three free revolute
+//! impulse joints (hip1 about the trunk's x axis, hip2 and knee about its y axis), each driven
+//! by the torque of its servo model (servo.rs, applied by generate.rs). The GRF is read from the foot's ground contact (sensors.rs): a separate foot
 //! body on a fixed "sensor" joint was tried first, but its joint impulses did not balance the
 //! contact forces horizontally (the 0.01 kg foot body, sign and offset errors of ≈ 0.7 N), and
 //! the static torque check against them failed by up to 36 %; against the contact forces the
@@ -23,6 +23,7 @@
 
 use rapier3d::prelude::*;
 
+use super::ground;
 use super::params::SimParams;
 use super::terrain::Terrain;
 
@@ -40,6 +41,8 @@ pub struct LegHandles {
     pub links: [RigidBodyHandle; 3],
     /// hip1, hip2, knee joints (parent = the proximal body, child = the link itself).
     pub joints: [ImpulseJointHandle; 3],
+    /// The parent body of each joint (trunk, hip link, femur).
+    pub parents: [RigidBodyHandle; 3],
     /// The foot sphere's centre in the tibia body's frame, m.
     pub foot_local: Vec3,
     /// The foot's collider (on the tibia body).
@@ -78,20 +81,22 @@ pub fn nominal_height(p: &SimParams) -> f64 {
 }
 
 /// Add the ground and the robot to `world`. The robot starts in its nominal pose, square to the
-/// ground, `clearance` metres above it, trunk centre above the world origin.
-pub fn build(world: &mut PhysicsWorld, p: &SimParams, terrain: Terrain, payload_kg: f64, ground_friction: f64, clearance: f64) -> Robot {
+/// ground, `clearance` metres above it, trunk centre above the world origin. `seed` and
+/// `length_m` (how far the robot may walk) shape rough ground.
+#[allow(clippy::too_many_arguments)]
+pub fn build(world: &mut PhysicsWorld, p: &SimParams, terrain: Terrain, seed: u64, length_m: f64, payload_kg: f64, ground_friction: f64, clearance: f64) -> Robot {
     let rot = Rotation::from_axis_angle(Vec3::Y, terrain.pitch_about_y() as f32);
     let frame = |v: Vec3| rot * v;
-    // Ground: a thick box whose top face is the plane through the origin.
-    let ground_body = world.insert_body(RigidBodyBuilder::fixed().pose(Pose::from_parts(frame(Vec3::new(0.0, 0.0, -0.5)), rot)));
-    let ground = world.insert_collider(
-        ColliderBuilder::cuboid(200.0, 20.0, 0.5)
-            .friction(ground_friction as f32)
-            .friction_combine_rule(CoefficientCombineRule::Min)
-            .restitution(0.0)
-            .collision_groups(InteractionGroups::new(GROUND, FEET | LINKS, InteractionTestMode::And))
-            .solver_groups(InteractionGroups::new(GROUND, FEET, InteractionTestMode::And)),
-        Some(ground_body),
+    let ground = ground::build(
+        world,
+        terrain,
+        seed,
+        length_m,
+        ground_friction,
+        (
+            InteractionGroups::new(GROUND, FEET | LINKS, InteractionTestMode::And),
+            InteractionGroups::new(GROUND, FEET, InteractionTestMode::And),
+        ),
     );
     let link_groups = (
         InteractionGroups::new(LINKS, GROUND, InteractionTestMode::And),
@@ -115,15 +120,7 @@ pub fn build(world: &mut PhysicsWorld, p: &SimParams, terrain: Terrain, payload_
     };
     link_colliders.push(world.insert_collider(link(ColliderBuilder::cuboid(sx, sy, sz), p.trunk_mass_kg), Some(trunk)));
     let r = p.link_radius_m as f32;
-    let motor = |axis: Vec3, anchor1: Vec3| {
-        RevoluteJointBuilder::new(axis)
-            .local_anchor1(anchor1)
-            .local_anchor2(Vec3::ZERO)
-            .motor_model(MotorModel::ForceBased)
-            .motor_position(0.0, p.servo_stiffness_nm_per_rad as f32, p.servo_damping_nms_per_rad as f32)
-            .motor_max_force(p.servo_max_torque_nm as f32)
-            .contacts_enabled(false)
-    };
+    let motor = |axis: Vec3, anchor1: Vec3| RevoluteJointBuilder::new(axis).local_anchor1(anchor1).local_anchor2(Vec3::ZERO).contacts_enabled(false);
     let legs = LEG_SIGNS.map(|(fx, fy)| {
         let hip1_at = Vec3::new(fx * p.hip_x_m as f32, fy * p.hip_y_m as f32, 0.0);
         let [hip2, knee, foot] = nominal_leg_points(p, fy);
@@ -150,7 +147,7 @@ pub fn build(world: &mut PhysicsWorld, p: &SimParams, terrain: Terrain, payload_
         let j1 = world.insert_impulse_joint(trunk, hip_b, motor(Vec3::X, hip1_at));
         let j2 = world.insert_impulse_joint(hip_b, femur_b, motor(Vec3::Y, hip2));
         let j3 = world.insert_impulse_joint(femur_b, tibia_b, motor(Vec3::Y, knee - hip2));
-        LegHandles { links: [hip_b, femur_b, tibia_b], joints: [j1, j2, j3], foot_local: foot - knee, foot_collider }
+        LegHandles { links: [hip_b, femur_b, tibia_b], joints: [j1, j2, j3], parents: [trunk, hip_b, femur_b], foot_local: foot - knee, foot_collider }
     });
     let mass_kg = p.robot_mass_kg() + payload_kg;
     Robot { trunk, legs, link_colliders, ground, mass_kg }

@@ -1,23 +1,24 @@
-//! What the dataset records: 12 joint torques and 4 vertical GRFs, read from the solver each
-//! physics step and averaged over each sample window or taken at the sample time
-//! (robot.md "What the paper's sensors measured" and "rapier3d 0.36").
+//! What the dataset records (docs/robot.md §3 Sensing): 12 joint torques as the robot reads
+//! them from its servos' motor currents, and 4 vertical GRFs, each per 50 ms control cycle.
 //!
-//! - Joint torque (`motor_impulse`): the ForceBased motor's impulse of the last sub-step over
-//!   the sub-step length, τ = impulse · substeps / dt, signed as the torque the servo applies to
-//!   the child link about the joint's +axis. No joint limits are set, so the motor is the only
-//!   torque about the axis (what CoppeliaSim's `getJointForce` reports).
+//! - Torque (`present_current`): servo i's motor current is read over the bus once per cycle,
+//!   at its own instant t_k − (11 − i)·Δ_bus (the 12 servos are read one after the other and the
+//!   last one at the sample time t_k), quantised to the Present Current unit (2.69 mA) and turned
+//!   into torque with the robot software's constant: τ̂ = k_read · I. This is the motor-side
+//!   torque: it contains the gearbox friction, the rotor's inertia torque and the backlash, not
+//!   just the joint's torque. `mean` sampling uses the current averaged over the cycle instead
+//!   of the instant value (quantised after averaging).
 //! - Vertical GRF (`contact`): the world-z component of the ground's whole contact force on the
 //!   foot, normal plus friction, F = (Σ n·λₙ + Σ λₜ) / dt. rapier accumulates the normal impulse
 //!   over the sub-steps (`ContactPair::total_impulse`), exact; the friction impulse is the last
 //!   sub-step's (`warmstart_tangent_world`, on collider 1, one per manifold) × substeps; contact
-//!   recycling is off so that these are fresh every step. On flat ground friction
-//!   has no vertical part; on a slope the normal alone would sum to m·g·cos²θ and only normal
-//!   + friction balances m·g (robot.md "Vertical GRF on a slope"), as CoppeliaSim's tibia–foot
-//!   force sensor measures in statics (it differs from the contact force by the foot's own
-//!   weight and inertia, which the 0.01 kg foot makes ≲ 0.1 N).
-//! - Window: `mean` averages the per-step values over the sample window (the steps after the
-//!   previous sample up to this one); `instant` takes the last step's value. A (rare) negative
-//!   window mean of the GRF is clipped to 0: the schema requires GRF ≥ 0.
+//!   recycling is off so that these are fresh every step. On flat ground friction has no
+//!   vertical part; on a slope the normal alone would sum to m·g·cos²θ and only normal +
+//!   friction balances m·g (docs/robot.md §3), as a force sensor between tibia and foot measures
+//!   in statics. `instant` takes the last physics step before t_k, `mean` the cycle's mean.
+//!   A (rare) negative mean is clipped to 0: the schema requires GRF ≥ 0.
+//!
+//! Torque and GRF sampling are chosen independently (`SamplingSpec`).
 
 use rapier3d::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -25,12 +26,9 @@ use serde::{Deserialize, Serialize};
 use super::robot::Robot;
 
 /// Name of the torque readout, for the sidecar.
-pub const TORQUE_READOUT: &str = "motor_impulse: ForceBased motor impulse of the last sub-step × substeps / dt, torque on the child link about +axis";
+pub const TORQUE_READOUT: &str = "present_current: motor current read per servo at its bus instant, quantised to 2.69 mA, × read_torque_per_a (motor-side torque on the child link about +axis)";
 /// Name of the GRF readout, for the sidecar.
 pub const GRF_READOUT: &str = "contact: world-z component of the ground's contact force on the foot, normal (total impulse / dt) + friction (last sub-step's impulse × substeps / dt)";
-
-/// Sign that turns rapier's motor impulse into the torque on the child about +axis.
-const MOTOR_SIGN: f64 = -1.0;
 
 /// How a sample summarises its window.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
@@ -43,7 +41,24 @@ pub enum Sampling {
     Instant,
 }
 
-/// One step's (or one window's) readings.
+/// Sampling of the torque and the GRF channels, chosen independently.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SamplingSpec {
+    /// Torque channels (default `mean`).
+    pub torque: Sampling,
+    /// GRF channels (default `mean`).
+    pub grf: Sampling,
+}
+
+impl SamplingSpec {
+    /// The same sampling for both.
+    pub fn both(s: Sampling) -> Self {
+        SamplingSpec { torque: s, grf: s }
+    }
+}
+
+/// One window's readings.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Reading {
     /// Joint torques, N·m, data order (FR h1, h2, k, HR …).
@@ -65,61 +80,64 @@ pub fn foot_force(world: &PhysicsWorld, robot: &Robot, leg: usize, dt: f64, subs
     (pair.total_impulse() * (-sign) + friction * (sign * substeps as f32)) / dt as f32
 }
 
-/// The torque (N·m) the servo of leg `leg`, joint `joint` applies to its child link.
-pub fn joint_torque(world: &PhysicsWorld, robot: &Robot, leg: usize, joint: usize, dt: f64, substeps: usize) -> f64 {
-    world
-        .impulse_joints
-        .get(robot.legs[leg].joints[joint])
-        .map(|j| MOTOR_SIGN * j.data.motors[JointAxis::AngX as usize].impulse as f64 * substeps as f64 / dt)
-        .unwrap_or(0.0)
+/// The 4 vertical GRFs after a physics step, N.
+pub fn read_grf(world: &PhysicsWorld, robot: &Robot, dt: f64, substeps: usize) -> [f64; 4] {
+    core::array::from_fn(|leg| foot_force(world, robot, leg, dt, substeps).z as f64)
 }
 
-/// Read all 16 channels after a physics step.
-pub fn read(world: &PhysicsWorld, robot: &Robot, dt: f64, substeps: usize) -> Reading {
-    let mut r = Reading::default();
-    for leg in 0..4 {
-        for joint in 0..3 {
-            r.torque[3 * leg + joint] = joint_torque(world, robot, leg, joint, dt, substeps);
-        }
-        r.grf[leg] = foot_force(world, robot, leg, dt, substeps).z as f64;
-    }
-    r
+/// The physics step within a cycle of `steps` steps (1-based, the last = the sample time) at
+/// which each servo is read, for a bus interval `interval_s` and step `dt`.
+pub fn bus_read_steps(steps: usize, interval_s: f64, dt: f64) -> [usize; 12] {
+    core::array::from_fn(|i| {
+        let back = ((11 - i) as f64 * interval_s / dt).round() as usize;
+        steps.saturating_sub(back).max(1)
+    })
 }
 
 /// Accumulates the readings of one sample window.
 #[derive(Debug, Clone, Default)]
 pub struct Window {
-    sum: Reading,
-    last: Reading,
+    current_sum: [f64; 12],
+    current_read: [f64; 12],
+    grf_sum: [f64; 4],
+    grf_last: [f64; 4],
     n: usize,
 }
 
 impl Window {
-    /// Add one step's reading.
-    pub fn push(&mut self, r: &Reading) {
-        for (s, v) in self.sum.torque.iter_mut().zip(r.torque) {
-            *s += v;
-        }
-        for (s, v) in self.sum.grf.iter_mut().zip(r.grf) {
-            *s += v;
-        }
-        self.last = *r;
+    /// Add one physics step's motor currents (A) and GRFs (N); `read_steps` are the bus instants.
+    pub fn push(&mut self, current: &[f64; 12], grf: &[f64; 4], read_steps: &[usize; 12]) {
         self.n += 1;
+        for i in 0..12 {
+            self.current_sum[i] += current[i];
+            if read_steps[i] == self.n {
+                self.current_read[i] = current[i];
+            }
+        }
+        for l in 0..4 {
+            self.grf_sum[l] += grf[l];
+        }
+        self.grf_last = *grf;
     }
 
-    /// The window's sample (GRF clipped at 0), and reset for the next window.
-    pub fn take(&mut self, sampling: Sampling) -> Reading {
-        let mut out = match sampling {
-            Sampling::Instant => self.last,
-            Sampling::Mean => {
-                let k = 1.0 / self.n.max(1) as f64;
-                let mut m = self.sum;
-                m.torque.iter_mut().for_each(|v| *v *= k);
-                m.grf.iter_mut().for_each(|v| *v *= k);
-                m
-            }
-        };
-        out.grf.iter_mut().for_each(|v| *v = v.max(0.0));
+    /// The window's sample (torques as read from the current, GRF clipped at 0), and reset.
+    pub fn take(&mut self, spec: SamplingSpec, servo: &ServoParams) -> Reading {
+        let k = 1.0 / self.n.max(1) as f64;
+        let mut out = Reading::default();
+        for i in 0..12 {
+            let i_a = match spec.torque {
+                Sampling::Mean => self.current_sum[i] * k,
+                Sampling::Instant => self.current_read[i],
+            };
+            out.torque[i] = servo.read_torque(servo.quantise_current(i_a));
+        }
+        for l in 0..4 {
+            let f = match spec.grf {
+                Sampling::Mean => self.grf_sum[l] * k,
+                Sampling::Instant => self.grf_last[l],
+            };
+            out.grf[l] = f.max(0.0);
+        }
         *self = Window::default();
         out
     }
@@ -130,21 +148,24 @@ mod tests {
     use super::*;
 
     #[test]
-    fn window_mean_and_instant() {
+    fn window_mean_instant_and_bus_instants() {
+        let servo = ServoParams::default();
+        let reads = bus_read_steps(50, 0.001, 0.001);
+        assert_eq!((reads[0], reads[11]), (39, 50), "servo 0 read 11 ms before the sample time");
         let mut w = Window::default();
-        let mut a = Reading::default();
-        a.torque[3] = 1.0;
-        a.grf[1] = 2.0;
-        let mut b = Reading::default();
-        b.torque[3] = 3.0;
-        b.grf[1] = -4.0;
-        w.push(&a);
-        w.push(&b);
-        let m = w.clone().take(Sampling::Mean);
-        assert_eq!(m.torque[3], 2.0);
-        assert_eq!(m.grf[1], 0.0, "negative mean GRF is clipped");
-        let i = w.take(Sampling::Instant);
-        assert_eq!(i.torque[3], 3.0);
-        assert_eq!(i.grf[1], 0.0);
+        for step in 1..=50 {
+            let mut c = [0.0; 12];
+            c[0] = step as f64 * 0.01; // a ramp: 0.39 A at its bus instant, mean 0.255 A
+            c[11] = 1.0;
+            w.push(&c, &[if step == 50 { -1.0 } else { 2.0 }; 4], &reads);
+        }
+        let i = w.clone().take(SamplingSpec::both(Sampling::Instant), &servo);
+        assert!((i.torque[0] - 1.79 * (0.39f64 / 0.00269).round() * 0.00269).abs() < 1e-12);
+        assert_eq!(i.grf[0], 0.0, "negative instant GRF is clipped");
+        let m = w.take(SamplingSpec { torque: Sampling::Mean, grf: Sampling::Mean }, &servo);
+        assert!((m.torque[0] - 1.79 * (0.255f64 / 0.00269).round() * 0.00269).abs() < 1e-12);
+        assert!((m.grf[1] - (49.0 * 2.0 - 1.0) / 50.0).abs() < 1e-12);
+        // quantisation: a reading is a whole number of 2.69 mA units
+        assert!(((m.torque[11] / 1.79 / 0.00269) - (m.torque[11] / 1.79 / 0.00269).round()).abs() < 1e-9);
     }
 }

@@ -2,25 +2,46 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use resbench::data::csv;
-use resbench::sim::{generate, Conditions, Sampling, SimConfig, Terrain};
+use resbench::sim::disturbances::{PayloadSteps, Pushes};
+use resbench::sim::ground::FrictionPatches;
+use resbench::sim::{generate, CommandParams, Conditions, Sampling, SamplingSpec, SimConfig, Terrain};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// flat, downhill (−5°), uphill (+5°) or a slope in degrees (positive uphill).
+    /// flat, downhill (−5°), uphill (+5°), rough (1 cm bumps), rough:H (bumps of H m) or a
+    /// slope in degrees (positive uphill).
     #[arg(long, default_value = "flat", allow_hyphen_values = true)]
     terrain: String,
     /// Number of samples recorded after the warm-up (50 ms apart).
     #[arg(long, default_value_t = 5000)]
     samples: usize,
-    /// Master seed (torque noise, frequency/speed schedule).
+    /// Master seed (every random draw: noise, schedules, rough ground, patches, disturbances).
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Output CSV (a JSON sidecar is written beside it).
     #[arg(long)]
     out: PathBuf,
-    /// Window mean (default) or the value at the sample time.
+    /// Window mean (default) or the value at the sample time, for both torque and GRF.
     #[arg(long, value_enum, default_value_t = Sampling::Mean)]
     sampling: Sampling,
+    /// Torque sampling, overriding --sampling: mean over the cycle or the servo's bus instant.
+    #[arg(long, value_enum)]
+    torque_sampling: Option<Sampling>,
+    /// GRF sampling, overriding --sampling.
+    #[arg(long, value_enum)]
+    grf_sampling: Option<Sampling>,
+    /// Command schedule drawn from the seed (speed, frequency, heading/turn rate, duty, stops).
+    #[arg(long)]
+    commands: bool,
+    /// Friction patches (0.5 m tiles, μ in [0.4, 1.0]).
+    #[arg(long)]
+    friction_patches: bool,
+    /// Random pushes on the trunk (1–3 N for 0.1 s every 4–10 s).
+    #[arg(long)]
+    pushes: bool,
+    /// Random payload steps (0–0.5 kg every 10–30 s).
+    #[arg(long)]
+    payload_steps: bool,
     /// Gaussian torque noise, std in % of the servo's 4.1 N·m full scale.
     #[arg(long, default_value_t = 0.0)]
     torque_noise_pct: f64,
@@ -43,7 +64,7 @@ pub struct Args {
 
 pub fn main(a: Args) -> resbench::Result<()> {
     let mut cfg = SimConfig::new(Terrain::parse(&a.terrain)?, a.samples, a.seed);
-    cfg.sampling = a.sampling;
+    cfg.sampling = SamplingSpec { torque: a.torque_sampling.unwrap_or(a.sampling), grf: a.grf_sampling.unwrap_or(a.sampling) };
     cfg.conditions = Conditions {
         torque_noise_pct: a.torque_noise_pct,
         freq_change: a.freq_change,
@@ -51,6 +72,10 @@ pub fn main(a: Args) -> resbench::Result<()> {
         change_interval_s: a.change_interval,
         payload_kg: a.payload,
         ground_friction: a.friction,
+        commands: a.commands.then(CommandParams::default),
+        friction_patches: a.friction_patches.then(FrictionPatches::default),
+        pushes: a.pushes.then(Pushes::default),
+        payload_steps: a.payload_steps.then(PayloadSteps::default),
     };
     cfg.validate()?;
     let bar = ProgressBar::new(a.samples as u64);
