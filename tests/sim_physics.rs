@@ -129,11 +129,15 @@ fn slopes_trot_like_flat_ground() {
         assert_trot(name, &g, d.mass_kg * d.gravity);
         assert_balance(name, ds, d.mass_kg * d.gravity);
         let (diag, _, stance) = trot_stats(&g, d.mass_kg * d.gravity);
+        // the slope's trot is no worse than flat ground's (diagonal pairs in phase)
         for k in 0..2 {
-            assert!((diag[k] - fdiag[k]).abs() < 0.2, "{name}: diagonal correlation {} vs flat {}", diag[k], fdiag[k]);
+            assert!(diag[k] > fdiag[k] - 0.2, "{name}: diagonal correlation {} vs flat {}", diag[k], fdiag[k]);
         }
+        // Downhill: the four stance fractions within 0.1. Uphill (like flat ground) the hind
+        // feet stay on the ground ≈ 0.2 of a cycle longer than the front feet (docs/robot.md §5).
         let (lo, hi) = stance.iter().fold((f64::MAX, f64::MIN), |(a, b), s| (a.min(*s), b.max(*s)));
-        assert!(hi - lo < 0.1, "{name}: stance fractions {stance:?}");
+        let spread = if downhill { 0.1 } else { 0.3 };
+        assert!(hi - lo < spread, "{name}: stance fractions {stance:?}");
         let n = ds.len();
         let front: f64 = (0..n).map(|i| ds.grf[[i, 0]] + ds.grf[[i, 2]]).sum();
         let hind: f64 = (0..n).map(|i| ds.grf[[i, 1]] + ds.grf[[i, 3]]).sum();

@@ -6,8 +6,9 @@
 //! window of the Δ / dt physics steps before it, and written with t_s = k·Δ.
 //!
 //! Every physics step: the gait turns the command into 12 joint goals; each servo model reads
-//! its joint angle and speed, runs its position loop and motor side and applies its gear torque
-//! to the child link (+) and the parent (−); pushes act on the trunk; rapier steps.
+//! its joint angle, runs its position loop and motor side against the gear torque of the last
+//! step and sets the joint's gear spring to its engaged flank (servo.rs); pushes act on the
+//! trunk; rapier steps; the gear torques it applied are read back (motor impulse × substeps / dt).
 //!
 //! Deterministic: the physics runs single-threaded with rapier's `enhanced-determinism`, and
 //! every random draw (torque noise, schedules, rough ground, friction patches, disturbances)
@@ -107,6 +108,12 @@ fn joint_state(world: &PhysicsWorld, h: ImpulseJointHandle) -> (f64, f64, Vec3) 
     (q, qdot, axis)
 }
 
+/// The gear torque rapier applied to the child of joint `h` in the last step, about +axis, N·m
+/// (the motor impulse is the last sub-step's, on body 1 about −axis).
+fn gear_torque(world: &PhysicsWorld, h: ImpulseJointHandle, p: &SimParams) -> f64 {
+    world.impulse_joints.get(h).map(|j| -(j.data.motors[JointAxis::AngX as usize].impulse as f64) * p.substeps as f64 / p.dt_s).unwrap_or(0.0)
+}
+
 /// Generate a dataset; `progress` is called with the number of samples done.
 pub fn generate(cfg: &SimConfig, progress: impl FnMut(usize)) -> Result<Dataset> {
     generate_with_diagnostics(cfg, progress).map(|(ds, _)| ds)
@@ -192,29 +199,23 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
         let (ff, vf) = schedule.at(t);
         let cmd = commands.at(t);
         gait.step(p, t, p.dt_s, &cmd, ff, vf, lateral_m, fb);
-        // servos: read the joints, run the loops, apply the gear torques
-        let mut applied = [(Vec3::ZERO, 0.0f64); 12];
+        // servos: read the joints, run the loops, set the gear springs
+        let (kg, cg) = (p.servo.gear_stiffness_nm_per_rad as f32, p.servo.gear_damping_nms_per_rad as f32);
         for (leg, handles) in robot.legs.iter().enumerate() {
             for (j, h) in handles.joints.iter().enumerate() {
                 let i = 3 * leg + j;
-                let (q, qdot, axis) = joint_state(&world, *h);
-                servos[i].step(&p.servo, &motor, gait.targets()[i], q, qdot, p.dt_s);
+                let (q, _, _) = joint_state(&world, *h);
+                let v = servos[i].voltage(&p.servo, gait.targets()[i], q, p.dt_s);
+                let tau = servos[i].gear_torque;
+                servos[i].drive(&p.servo, &motor, v, tau, p.dt_s);
                 currents[i] = servos[i].current;
-                applied[i] = (axis, servos[i].gear_torque);
-            }
-        }
-        world.bodies[robot.trunk].reset_torques(false);
-        for handles in &robot.legs {
-            for b in handles.links {
-                world.bodies[b].reset_torques(false);
-            }
-        }
-        for (leg, handles) in robot.legs.iter().enumerate() {
-            for j in 0..3 {
-                let (axis, tau) = applied[3 * leg + j];
-                let torque = axis * tau as f32;
-                world.bodies[handles.links[j]].add_torque(torque, true);
-                world.bodies[handles.parents[j]].add_torque(-torque, true);
+                let flank = servos[i].flank(&p.servo, q);
+                if let Some(joint) = world.impulse_joints.get_mut(*h, false) {
+                    match flank {
+                        Some((rest, speed)) => joint.data.set_motor(JointAxis::AngX, rest as f32, speed as f32, kg, cg),
+                        None => joint.data.set_motor(JointAxis::AngX, 0.0, 0.0, 0.0, 0.0),
+                    };
+                }
             }
         }
         let push = disturbances.push_at(t);
@@ -229,6 +230,11 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
         world.step_with_events(&hooks, &());
         if !world.quarantine().is_empty() {
             return Err(Error::numerical("sim::generate", format!("the physics state became non-finite at t = {t:.3} s")));
+        }
+        for (leg, handles) in robot.legs.iter().enumerate() {
+            for (j, h) in handles.joints.iter().enumerate() {
+                servos[3 * leg + j].gear_torque = gear_torque(&world, *h, p);
+            }
         }
         if step <= warm_steps {
             continue;

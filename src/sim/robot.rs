@@ -31,6 +31,10 @@ const GROUND: Group = Group::GROUP_1;
 const FEET: Group = Group::GROUP_2;
 const LINKS: Group = Group::GROUP_3;
 
+/// Largest torque the gear-train spring may carry, N·m (far above the servo's stall torque:
+/// the gear train itself does not limit the torque).
+pub const GEAR_MAX_TORQUE_NM: f32 = 100.0;
+
 /// Leg position signs in data order FR, HR, FL, HL: (longitudinal, lateral).
 pub const LEG_SIGNS: [(f32, f32); 4] = [(1.0, -1.0), (-1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
 
@@ -120,7 +124,17 @@ pub fn build(world: &mut PhysicsWorld, p: &SimParams, terrain: Terrain, seed: u6
     };
     link_colliders.push(world.insert_collider(link(ColliderBuilder::cuboid(sx, sy, sz), p.trunk_mass_kg), Some(trunk)));
     let r = p.link_radius_m as f32;
-    let motor = |axis: Vec3, anchor1: Vec3| RevoluteJointBuilder::new(axis).local_anchor1(anchor1).local_anchor2(Vec3::ZERO).contacts_enabled(false);
+    // The joint's motor is only the implicit gear-train spring of the servo model (servo.rs);
+    // generate.rs sets its rest angle, stiffness and damping every step.
+    let motor = |axis: Vec3, anchor1: Vec3| {
+        RevoluteJointBuilder::new(axis)
+            .local_anchor1(anchor1)
+            .local_anchor2(Vec3::ZERO)
+            .motor_model(MotorModel::ForceBased)
+            .motor_position(0.0, 0.0, 0.0)
+            .motor_max_force(GEAR_MAX_TORQUE_NM)
+            .contacts_enabled(false)
+    };
     let legs = LEG_SIGNS.map(|(fx, fy)| {
         let hip1_at = Vec3::new(fx * p.hip_x_m as f32, fy * p.hip_y_m as f32, 0.0);
         let [hip2, knee, foot] = nominal_leg_points(p, fy);

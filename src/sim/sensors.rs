@@ -24,6 +24,7 @@ use rapier3d::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::robot::Robot;
+use super::servo::ServoParams;
 
 /// Name of the torque readout, for the sidecar.
 pub const TORQUE_READOUT: &str = "present_current: motor current read per servo at its bus instant, quantised to 2.69 mA, × read_torque_per_a (motor-side torque on the child link about +axis)";

@@ -25,8 +25,14 @@
 //! 0.85 N·m·s/rad, the back-EMF damping η·K_m²/R + b.
 //!
 //! The motor side is integrated by semi-implicit Euler with an implicit Coulomb law (the
-//! velocity is set to 0 when the step's friction impulse can stop it: true stiction); the
-//! link side by rapier with τ_gear held over the physics step.
+//! velocity is set to 0 when the step's friction impulse can stop it: true stiction). The
+//! engaged gear train is stiff against the light links (the 0.02 kg femur between two gears
+//! rings at ≈ 3000 rad/s), too stiff for an explicit torque at dt = 1 ms, so in the robot it is
+//! solved implicitly: each step the joint gets rapier's spring constraint towards the engaged
+//! flank, τ_gear = k_g·(θ_m ∓ h − q) + c_g·(ω_m − q̇) (none in the gap), and the gear torque rapier
+//! applied is fed back to the motor side in the next step ([`Servo::flank`], [`Servo::drive`]).
+//! Everything that makes the torque — position loop, PWM, motor, current limit, friction,
+//! backlash — is this model; rapier only solves the passive gear spring.
 
 use serde::{Deserialize, Serialize};
 
@@ -258,7 +264,33 @@ impl Servo {
         self.gear_torque = Self::gear_torque(p, self.theta, self.omega, q, qdot);
     }
 
-    /// One control step: position loop then motor side.
+    /// Advance the motor side by `dt` under voltage `v` against the gear torque `tau_gear` the
+    /// joint took in the last step; updates the current.
+    pub fn drive(&mut self, p: &ServoParams, m: &Motor, v: f64, tau_gear: f64, dt: f64) {
+        let i = ((v - m.km * self.omega) / m.resistance_ohm).clamp(-p.current_limit_a, p.current_limit_a);
+        self.current = i;
+        self.gear_torque = tau_gear;
+        let free = self.omega + dt / m.inertia * (m.efficiency * m.km * i - tau_gear - p.viscous_friction_nms * self.omega);
+        let stop = dt / m.inertia * p.coulomb_friction_nm;
+        self.omega = if free.abs() <= stop { 0.0 } else { free - stop * free.signum() };
+        self.theta += dt * self.omega;
+    }
+
+    /// The engaged flank for joint angle `q`: the spring's rest angle θ_m ∓ h and speed ω_m, or
+    /// `None` in the gap.
+    pub fn flank(&self, p: &ServoParams, q: f64) -> Option<(f64, f64)> {
+        let h = 0.5 * p.backlash_rad;
+        let delta = self.theta - q;
+        if delta > h {
+            Some((self.theta - h, self.omega))
+        } else if delta < -h {
+            Some((self.theta + h, self.omega))
+        } else {
+            None
+        }
+    }
+
+    /// One control step with an explicit gear torque: position loop then motor side.
     pub fn step(&mut self, p: &ServoParams, m: &Motor, goal: f64, q: f64, qdot: f64, dt: f64) {
         let v = self.voltage(p, goal, q, dt);
         self.step_voltage(p, m, v, q, qdot, dt);
