@@ -307,12 +307,18 @@ mod tests {
         let dt = 1e-4;
         let (mut q, mut qd) = (0.0, 0.0);
         let mut s = Servo::at(0.0);
-        for _ in 0..(seconds / dt) as usize {
+        let steps = (seconds / dt) as usize;
+        let mut mean = 0.0;
+        for k in 0..steps {
             s.step_voltage(p, &m, v, q, qd, dt);
             qd += dt / j * (s.gear_torque - load(qd));
             q += dt * qd;
+            if k >= steps / 2 {
+                mean += qd / (steps - steps / 2) as f64;
+            }
         }
-        (s, qd)
+        // the steady speed: the mean over the second half (the light load rings in the gear)
+        (s, mean)
     }
 
     #[test]
