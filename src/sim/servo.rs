@@ -251,8 +251,9 @@ impl Servo {
         }
     }
 
-    /// Advance the motor side by `dt` under voltage `v` with the joint at (q, q̇); updates the
-    /// current and the gear torque to apply to the joint during the next physics step.
+    /// Advance the motor side by `dt` under voltage `v` with the joint at (q, q̇), with an
+    /// explicit gear torque (for a stiff test load integrated at a small step); updates the
+    /// current and the gear torque the joint takes over the same step.
     pub fn step_voltage(&mut self, p: &ServoParams, m: &Motor, v: f64, q: f64, qdot: f64, dt: f64) {
         let i = ((v - m.km * self.omega) / m.resistance_ohm).clamp(-p.current_limit_a, p.current_limit_a);
         self.current = i;
@@ -261,7 +262,8 @@ impl Servo {
         let stop = dt / m.inertia * p.coulomb_friction_nm;
         self.omega = if free.abs() <= stop { 0.0 } else { free - stop * free.signum() };
         self.theta += dt * self.omega;
-        self.gear_torque = Self::gear_torque(p, self.theta, self.omega, q, qdot);
+        // the joint takes the same torque the motor side felt (action = reaction)
+        self.gear_torque = tau_gear;
     }
 
     /// Advance the motor side by `dt` under voltage `v` against the gear torque `tau_gear` the
