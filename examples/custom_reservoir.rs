@@ -114,7 +114,7 @@ fn main() -> resbench::Result<()> {
     let h = Harness::from_text(&config, Path::new("custom_reservoir.toml"), &out, kinds)?;
     let s = h.reproduce()?;
     println!("{} test trials run, {} reused", s.final_.ran, s.final_.skipped);
-    let report = resbench::report::write_all_with(out, h.kinds())?;
+    let report = resbench::report::write_all_with(&out, h.kinds())?;
     println!("report: {}", report.display());
     Ok(())
 }

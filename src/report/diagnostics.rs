@@ -9,7 +9,7 @@ use std::path::Path;
 
 use crate::diagnostics::suite::{FILE, HEADER};
 use crate::error::{Error, Result};
-use crate::experiment::config::Config;
+use crate::config::Config;
 
 /// One row of `diagnostics.csv`.
 #[derive(Debug, Clone, PartialEq)]

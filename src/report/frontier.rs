@@ -39,8 +39,6 @@ pub struct Point {
     /// Config model name (search) or reference name.
     pub model: String,
     pub kind: String,
-    /// A spiking model (its runs update neuron states: `Ops::neuron_updates` > 0), for the legend.
-    pub spiking: bool,
     /// Neuron budget (search), the model's neurons (references).
     pub budget: usize,
     pub run: ModelRun,
@@ -78,7 +76,6 @@ fn point(ctx: &Ctx, idx: &RowIndex, m: &ModelRun, dataset: &str, role: Role, mod
         spiking: traits.is_some_and(|t| t.spiking),
         model: model.into(),
         kind: m.kind.clone(),
-        spiking: traits.map_or(r0.neuron_updates > 0, |t| t.spiking),
         // references: the neurons a budget counts (an LSM's liquid, without its encoders)
         budget: budget.unwrap_or_else(|| traits.map_or(r0.neurons, |t| t.liquid_neurons)),
         run: m.clone(),

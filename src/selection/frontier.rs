@@ -1,4 +1,4 @@
-//! The frontier search (issue 9): for every model of `[frontier]`, every neuron budget and every
+//! The frontier search (docs/protocol.md §11): for every model of `[frontier]`, every neuron budget and every
 //! dataset, a seeded random search with successive halving, selection on the validation tail
 //! only, then the winner on test with `test_seeds` seeds; the reference models (the paper's LSM,
 //! the `tdl` baseline) get the same treatment with only their readout ridge selected.

@@ -22,7 +22,7 @@ use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
-use crate::validate as check;
+use crate::validate;
 use super::commands::CommandParams;
 use super::disturbances::{PayloadSteps, Pushes};
 use super::ground::FrictionPatches;

@@ -33,7 +33,7 @@ impl Lsm {
         let net = &self.net;
         let (n_in, n_exc) = (self.n_in, self.params.n_exc);
         let n = net.neurons();
-        let (_, _, n_steps) = self.steps(inputs.nrows());
+        let (_, _, n_steps) = self.schedule(inputs.nrows());
         let last_slice = ((n_steps.max(1) - 1) / net.min_delay()) * net.min_delay();
         let group = |j: usize| if j < n_in { 2 } else if j < n_in + n_exc { 0 } else { 1 };
         let mut amount = vec![vec![0.0f64; SOURCES.len()]; n];

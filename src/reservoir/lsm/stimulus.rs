@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::snn::step_current::StepCurrent;
 use crate::snn::time::ms_to_steps;
 
-/// The generators of the §1.11 protocol: pattern k switches generator c to X[k][c] at
+/// The generators of the stimulus protocol (docs/models.md §2.2): pattern k switches generator c to X[k][c] at
 /// t0 + k·interval and (gap "zero") to 0 at t0 + k·interval + length.
 pub fn protocol_generators(x: ndarray::ArrayView2<f64>, n_gen: usize, t0: f64, interval: f64, length: f64, hold: bool) -> Result<Vec<StepCurrent>> {
     let on = ms_to_steps(t0);

@@ -52,7 +52,7 @@ impl<'a> LsmStepper<'a> {
                 "t0 ≥ 0.1 ms, 0 < length ≤ interval",
             ));
         }
-        let (first, interval, _) = lsm.steps(1);
+        let (first, interval, _) = lsm.schedule(1);
         let net = &lsm.net;
         // The changes of pattern k + 1 are fed after the readout of pattern k: they must not be
         // needed earlier (the state of pattern k would depend on the next sample).
