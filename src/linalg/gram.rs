@@ -1,14 +1,15 @@
 //! The products of the ridge readout (`docs/protocol.md` §6): the Gram matrix of the states with
 //! a bias column, X̃ᵀX̃ and X̃ᵀY with X̃ = [X | 1], and the prediction X W + b.
 //!
-//! Every entry is a sum over samples k = 0, 1, …, n−1 in that order, starting from 0, so tiling
-//! (for cache) and vectorisation (across entries) change the speed, never the bits.
+//! Every entry is a sum over samples k = 0, 1, …, n−1 in that order, starting from 0, so blocking
+//! (4 × 4 entries in registers, columns packed in panels) and vectorisation (across entries)
+//! change the speed, never the bits.
 
 use super::Square;
 
-/// Tile edge of the Gram accumulation (entries of one tile stay in L1/L2 while all samples
-/// stream past).
-const TILE: usize = 64;
+/// Edge of the register block of the Gram accumulation: a 4 × 4 block of entries is summed in 16
+/// independent accumulators while the samples stream past.
+const B: usize = 4;
 
 /// X̃ᵀX̃ ((p+1) × (p+1)) and X̃ᵀY ((p+1) × q, row-major) for X (n × p, row-major) and
 /// Y (n × q, row-major), X̃ = [X | 1].
@@ -16,26 +17,33 @@ pub fn gram_with_bias(x: &[f64], n: usize, p: usize, y: &[f64], q: usize) -> (Sq
     assert_eq!(x.len(), n * p, "gram: X has {} entries, expected {n} × {p}", x.len());
     assert_eq!(y.len(), n * q, "gram: Y has {} entries, expected {n} × {q}", y.len());
     let m = p + 1;
-    let mut xa = vec![1.0; n * m];
+    // X̃ packed in panels of B columns (n × B each, zero-padded), so a block reads two panels.
+    let panels = m.div_ceil(B);
+    let mut packed = vec![0.0; panels * n * B];
     for k in 0..n {
-        xa[k * m..k * m + p].copy_from_slice(&x[k * p..(k + 1) * p]);
+        for c in 0..m {
+            let v = if c < p { x[k * p + c] } else { 1.0 };
+            packed[(c / B) * n * B + k * B + c % B] = v;
+        }
     }
     let mut a = Square::zeros(m);
-    for i0 in (0..m).step_by(TILE) {
-        let i1 = (i0 + TILE).min(m);
-        for j0 in (i0..m).step_by(TILE) {
-            let j1 = (j0 + TILE).min(m);
-            for k in 0..n {
-                let row = &xa[k * m..(k + 1) * m];
-                for i in i0..i1 {
-                    let js = j0.max(i);
-                    if js >= j1 {
-                        continue;
+    for pi in 0..panels {
+        let xi = &packed[pi * n * B..(pi + 1) * n * B];
+        for pj in pi..panels {
+            let xj = &packed[pj * n * B..(pj + 1) * n * B];
+            let mut acc = [[0.0f64; B]; B];
+            for (ri, rj) in xi.chunks_exact(B).zip(xj.chunks_exact(B)) {
+                for r in 0..B {
+                    for c in 0..B {
+                        acc[r][c] += ri[r] * rj[c];
                     }
-                    let xi = row[i];
-                    let dst = &mut a.a[i * m + js..i * m + j1];
-                    for (d, xj) in dst.iter_mut().zip(&row[js..j1]) {
-                        *d += xi * xj;
+                }
+            }
+            for r in 0..B.min(m - pi * B) {
+                for c in 0..B.min(m - pj * B) {
+                    let (i, j) = (pi * B + r, pj * B + c);
+                    if j >= i {
+                        a.a[i * m + j] = acc[r][c];
                     }
                 }
             }
@@ -50,7 +58,7 @@ pub fn gram_with_bias(x: &[f64], n: usize, p: usize, y: &[f64], q: usize) -> (Sq
     for k in 0..n {
         let yk = &y[k * q..(k + 1) * q];
         for i in 0..m {
-            let xi = xa[k * m + i];
+            let xi = if i < p { x[k * p + i] } else { 1.0 };
             for (d, yo) in b[i * q..(i + 1) * q].iter_mut().zip(yk) {
                 *d += xi * yo;
             }
@@ -95,7 +103,8 @@ mod tests {
 
     #[test]
     fn tiles_do_not_change_the_bits() {
-        // 150 columns span three tiles; each entry must equal the plain ascending sum.
+        // 151 columns span many blocks and a ragged edge; each entry must equal the plain
+        // ascending sum, bit for bit.
         let (n, p) = (37, 150);
         let x: Vec<f64> = (0..n * p).map(|v| ((v * 7919) % 1013) as f64 / 97.0 - 5.0).collect();
         let (a, _) = gram_with_bias(&x, n, p, &vec![0.0; n], 1);
