@@ -25,3 +25,25 @@ fn nest_reference_run_is_reproduced_exactly() {
     assert_eq!(rep.synapses_matched, rep.synapses, "final tsodyks u, x, y equal");
     assert!(rep.all_match());
 }
+
+/// Without `vm_first50ms.csv` the replay still compares spikes, states and synapses, and says it
+/// skipped the V_m samples.
+#[test]
+fn a_directory_without_vm_samples_is_replayed_and_says_so() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/nest-replay-n200");
+    let dir = std::env::temp_dir().join(format!("resbench-replay-novm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for e in std::fs::read_dir(&src).unwrap() {
+        let p = e.unwrap().path();
+        if p.file_name().is_some_and(|n| n != "vm_first50ms.csv") && p.is_file() {
+            std::fs::copy(&p, dir.join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    let rep = Case::load(&dir).expect("fixture loads").check().expect("replay runs");
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(rep.vm_skipped && rep.vm_samples == 0);
+    assert_eq!(rep.spikes_matched, 46_370);
+    assert_eq!(rep.states_matched, rep.states);
+    assert!(rep.all_match());
+    assert!(rep.to_string().contains("skipped"), "{rep}");
+}

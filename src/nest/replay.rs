@@ -2,8 +2,9 @@
 //! its README): build the network from `connections.csv`, drive the generators with `input.csv`
 //! on the protocol of `meta.json` (docs/models.md §2.2), inject `noise_spikes.csv` through each
 //! target's noise connection, run, and compare with NEST's outputs: `spikes.csv` (every index and
-//! stamp), `vm_first50ms.csv` (V_m/U_m bit for bit), `states.csv` / `states_last.csv` (within
-//! [`STATE_TOL`]) and `connections_final.csv` (tsodyks u, x, y bit for bit).
+//! stamp), `vm_first50ms.csv` (V_m/U_m bit for bit; optional, skipped with a note when absent),
+//! `states.csv` / `states_last.csv` (within [`STATE_TOL`]) and `connections_final.csv` (tsodyks
+//! u, x, y bit for bit).
 //!
 //! Neuron indices follow the fixture: enc0… first, then E0…, then I0…; generator c is `gen{c}`.
 
@@ -243,7 +244,9 @@ impl Case {
         let mut rec = Rec { spikes: Vec::new(), vm_until: 0, vm: Vec::new(), n };
         let vpath = self.dir.join("vm_first50ms.csv");
         let mut vm_expected = Vec::new();
-        for (r, c) in rows(&vpath, true)? {
+        // V_m samples are optional: spikes, states and synapses are compared without them.
+        let vm_rows = if vpath.exists() { rows(&vpath, true)? } else { Vec::new() };
+        for (r, c) in vm_rows {
             let i: usize = num(&vpath, r, "index", &c[0])?;
             let t: f64 = num(&vpath, r, "time_ms", &c[1])?;
             let step = ms_to_steps(t) - 1;
@@ -278,6 +281,7 @@ impl Case {
         // V_m / U_m
         let vm: HashMap<(usize, u64), (f64, f64)> = rec.vm.iter().map(|&(i, s, v, u)| ((i, s), (v, u))).collect();
         rep.vm_samples = vm_expected.len();
+        rep.vm_skipped = !vpath.exists();
         for (i, s, v, u) in &vm_expected {
             if vm.get(&(*i, *s)).is_some_and(|(gv, gu)| gv.to_bits() == v.to_bits() && gu.to_bits() == u.to_bits()) {
                 rep.vm_matched += 1;
@@ -377,6 +381,8 @@ pub struct Report {
     pub first_spike_mismatch: Option<(usize, u64, usize, u64)>,
     /// V_m/U_m samples in `vm_first50ms.csv`.
     pub vm_samples: usize,
+    /// The directory has no `vm_first50ms.csv`: V_m/U_m were not compared.
+    pub vm_skipped: bool,
     /// Samples bit-equal in both V_m and U_m.
     pub vm_matched: usize,
     /// State entries in `states.csv` + `states_last.csv`.
@@ -410,7 +416,11 @@ impl fmt::Display for Report {
         if let Some((i, s, j, t)) = self.first_spike_mismatch {
             writeln!(f, "  first difference: NEST neuron {i} at step {s}, ours neuron {j} at step {t} (enc 0..{}, E from {})", self.n_enc, self.n_enc, )?;
         }
-        writeln!(f, "V_m/U_m samples: {} of {} bit-equal", self.vm_matched, self.vm_samples)?;
+        if self.vm_skipped {
+            writeln!(f, "V_m/U_m samples: skipped (no vm_first50ms.csv in the directory)")?;
+        } else {
+            writeln!(f, "V_m/U_m samples: {} of {} bit-equal", self.vm_matched, self.vm_samples)?;
+        }
         writeln!(f, "states:          {} of {} within {:e} (max |diff| {:.3e}; window-sum and last-spike)", self.states_matched, self.states, STATE_TOL, self.max_state_err)?;
         writeln!(f, "final synapses:  {} of {} tsodyks (u, x, y) bit-equal", self.synapses_matched, self.synapses)?;
         write!(f, "{}", if self.all_match() { "ALL MATCH" } else { "MISMATCH" })?;
