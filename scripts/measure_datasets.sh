@@ -4,7 +4,6 @@
 # dataset given, plus the "gait phase only" reference (scripts/gait_phase_only.py).
 # Usage: scripts/measure_datasets.sh datasets/*.csv
 B=${RESBENCH:-target/release/resbench}
-export OPENBLAS_NUM_THREADS=1
 printf "%-34s" dataset; for m in identity tdl esn lsm phase; do printf " %16s" "$m R / MSE"; done; echo
 for f in "$@"; do
   printf "%-34s" "$(basename "$f" .csv)"

@@ -102,7 +102,7 @@ mod tests {
     }
 
     #[test]
-    fn tiles_do_not_change_the_bits() {
+    fn blocking_does_not_change_the_bits() {
         // 151 columns span many blocks and a ragged edge; each entry must equal the plain
         // ascending sum, bit for bit.
         let (n, p) = (37, 150);
