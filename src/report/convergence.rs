@@ -11,7 +11,7 @@ use std::path::Path;
 use crate::error::Result;
 use crate::selection::frontier::Search;
 
-use super::csv_table::{write as write_csv, Col};
+use super::csv_table::Table;
 
 /// Running minimum of rung 0's validation MSE in candidate order (non-finite scores skipped).
 pub fn curve(s: &Search) -> Vec<f64> {
@@ -32,16 +32,13 @@ pub fn curve(s: &Search) -> Vec<f64> {
 /// Write `frontier_convergence.csv`.
 pub fn write(searches: &[Search], path: &Path) -> Result<()> {
     let rows: Vec<(&Search, usize, f64)> = searches.iter().flat_map(|s| curve(s).into_iter().enumerate().map(move |(k, b)| (s, k + 1, b))).collect();
-    write_csv(
-        path,
-        vec![
-            Col::Text("dataset", rows.iter().map(|r| r.0.dataset.clone()).collect()),
-            Col::Text("model", rows.iter().map(|r| r.0.model.clone()).collect()),
-            Col::Int("budget", rows.iter().map(|r| r.0.budget as u64).collect()),
-            Col::Int("candidates", rows.iter().map(|r| r.1 as u64).collect()),
-            Col::Num("best_val_mse", rows.iter().map(|r| r.2).collect()),
-        ],
-    )
+    Table::of(&rows)
+        .text("dataset", |r| &r.0.dataset)
+        .text("model", |r| &r.0.model)
+        .int("budget", |r| r.0.budget as u64)
+        .int("candidates", |r| r.1 as u64)
+        .num("best_val_mse", |r| r.2)
+        .write(path)
 }
 
 /// REPORT.md lines: per search, the best rung-0 score after half and after all candidates.

@@ -1,4 +1,11 @@
 //! Tables as polars DataFrames written to CSV atomically.
+//!
+//! A table is built row-type first: [`Table::of`] takes the rows, and every column is a name and
+//! a function of one row, so a writer lists its columns once, in order:
+//!
+//! ```ignore
+//! Table::of(&cells).text("model", |c| &c.model).int("seeds", |c| c.seeds as u64).write(path)?;
+//! ```
 
 use std::path::Path;
 
@@ -11,6 +18,53 @@ pub enum Col {
     Text(&'static str, Vec<String>),
     Int(&'static str, Vec<u64>),
     Num(&'static str, Vec<f64>),
+}
+
+/// Columns computed from the rows `T`, in the order they are added.
+pub struct Table<'a, T> {
+    rows: &'a [T],
+    cols: Vec<Col>,
+}
+
+impl<'a, T> Table<'a, T> {
+    /// A table with one line per row and no column yet.
+    pub fn of(rows: &'a [T]) -> Self {
+        Table { rows, cols: vec![] }
+    }
+
+    /// A text column of a field.
+    pub fn text(mut self, name: &'static str, f: impl Fn(&T) -> &str) -> Self {
+        self.cols.push(Col::Text(name, self.rows.iter().map(|r| f(r).to_string()).collect()));
+        self
+    }
+
+    /// A text column computed from the row.
+    pub fn string(mut self, name: &'static str, f: impl Fn(&T) -> String) -> Self {
+        self.cols.push(Col::Text(name, self.rows.iter().map(f).collect()));
+        self
+    }
+
+    /// An unsigned integer column.
+    pub fn int(mut self, name: &'static str, f: impl Fn(&T) -> u64) -> Self {
+        self.cols.push(Col::Int(name, self.rows.iter().map(f).collect()));
+        self
+    }
+
+    /// A floating-point column.
+    pub fn num(mut self, name: &'static str, f: impl Fn(&T) -> f64) -> Self {
+        self.cols.push(Col::Num(name, self.rows.iter().map(f).collect()));
+        self
+    }
+
+    /// Add columns through a function (columns shared by several tables).
+    pub fn with(self, f: impl FnOnce(Self) -> Self) -> Self {
+        f(self)
+    }
+
+    /// Write the table as CSV at `path`.
+    pub fn write(self, path: &Path) -> Result<()> {
+        write(path, self.cols)
+    }
 }
 
 /// Write the columns as a CSV table at `path`.

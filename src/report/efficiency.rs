@@ -19,7 +19,7 @@ use std::path::Path;
 use crate::error::Result;
 
 use super::context::Ctx;
-use super::csv_table::{write as write_csv, Col};
+use super::csv_table::Table;
 use super::stats::mean_sd;
 
 /// One model's costs.
@@ -76,27 +76,21 @@ pub fn costs(ctx: &Ctx) -> Vec<Cost> {
 /// Write `efficiency.csv`.
 pub fn write(ctx: &Ctx, path: &Path) -> Result<Vec<Cost>> {
     let c = costs(ctx);
-    let text = |f: fn(&Cost) -> &String| c.iter().map(|x| f(x).clone()).collect::<Vec<_>>();
-    let int = |f: fn(&Cost) -> u64| c.iter().map(f).collect::<Vec<_>>();
-    let num = |f: fn(&Cost) -> f64| c.iter().map(f).collect::<Vec<_>>();
-    write_csv(
-        path,
-        vec![
-            Col::Text("model", text(|x| &x.model)),
-            Col::Text("kind", text(|x| &x.kind)),
-            Col::Text("params", text(|x| &x.params)),
-            Col::Num("ridge", num(|x| x.ridge)),
-            Col::Int("neurons", int(|x| x.neurons)),
-            Col::Int("state_dim", int(|x| x.state_dim)),
-            Col::Int("trainable_params", int(|x| x.trainable)),
-            Col::Int("fixed_params", int(|x| x.fixed)),
-            Col::Num("synaptic_events_per_sample", num(|x| x.syn_per_sample)),
-            Col::Num("neuron_updates_per_sample", num(|x| x.upd_per_sample)),
-            Col::Num("multiply_adds_per_sample", num(|x| x.mac_per_sample)),
-            Col::Num("ops_per_sample", num(|x| x.ops_per_sample)),
-            Col::Num("energy_per_estimate_nj", num(|x| x.energy_nj)),
-            Col::Num("time_per_sample_us", num(|x| x.time_us)),
-        ],
-    )?;
+    Table::of(&c)
+        .text("model", |x| &x.model)
+        .text("kind", |x| &x.kind)
+        .text("params", |x| &x.params)
+        .num("ridge", |x| x.ridge)
+        .int("neurons", |x| x.neurons)
+        .int("state_dim", |x| x.state_dim)
+        .int("trainable_params", |x| x.trainable)
+        .int("fixed_params", |x| x.fixed)
+        .num("synaptic_events_per_sample", |x| x.syn_per_sample)
+        .num("neuron_updates_per_sample", |x| x.upd_per_sample)
+        .num("multiply_adds_per_sample", |x| x.mac_per_sample)
+        .num("ops_per_sample", |x| x.ops_per_sample)
+        .num("energy_per_estimate_nj", |x| x.energy_nj)
+        .num("time_per_sample_us", |x| x.time_us)
+        .write(path)?;
     Ok(c)
 }

@@ -26,7 +26,7 @@ use crate::selection::frontier::{self as search, Reference, Search};
 use crate::selection::RowIndex;
 
 use super::context::Ctx;
-use super::csv_table::{write as write_csv, Col};
+use super::csv_table::Table;
 use super::stats::mean_sd;
 
 /// One point of the frontier.
@@ -126,53 +126,41 @@ pub fn compute(ctx: &Ctx) -> Result<Frontier> {
 pub fn write(ctx: &Ctx, out: &Path) -> Result<Frontier> {
     let f = compute(ctx)?;
     let p = &f.points;
-    let text = |g: &dyn Fn(&Point) -> String| p.iter().map(g).collect::<Vec<_>>();
-    let int = |g: &dyn Fn(&Point) -> u64| p.iter().map(g).collect::<Vec<_>>();
-    let num = |g: &dyn Fn(&Point) -> f64| p.iter().map(g).collect::<Vec<_>>();
-    write_csv(
-        &out.join("frontier.csv"),
-        vec![
-            Col::Text("dataset", text(&|x| x.dataset.clone())),
-            Col::Text("role", text(&|x| x.role.as_str().to_string())),
-            Col::Text("model", text(&|x| x.model.clone())),
-            Col::Text("kind", text(&|x| x.kind.clone())),
-            Col::Int("budget", int(&|x| x.budget as u64)),
-            Col::Text("params", text(&|x| canonical_params(&x.run.params))),
-            Col::Num("ridge", num(&|x| x.run.ridge)),
-            Col::Int("neurons", int(&|x| x.neurons)),
-            Col::Int("state_dim", int(&|x| x.state_dim)),
-            Col::Int("trainable_params", int(&|x| x.trainable)),
-            Col::Int("fixed_params", int(&|x| x.fixed)),
-            Col::Num("ops_per_sample", num(&|x| x.ops_per_sample)),
-            Col::Num("energy_per_estimate_nj", num(&|x| x.energy_nj)),
-            Col::Num("val_mse", num(&|x| x.val_mse)),
-            Col::Int("test_seeds", int(&|x| x.seeds)),
-            Col::Num("test_mse_mean", num(&|x| x.test_mse.0)),
-            Col::Num("test_mse_sd", num(&|x| x.test_mse.1)),
-            Col::Num("test_r_mean", num(&|x| x.test_r.0)),
-            Col::Num("test_r_sd", num(&|x| x.test_r.1)),
-        ],
-    )?;
+    Table::of(p)
+        .text("dataset", |x| &x.dataset)
+        .text("role", |x| x.role.as_str())
+        .text("model", |x| &x.model)
+        .text("kind", |x| &x.kind)
+        .int("budget", |x| x.budget as u64)
+        .string("params", |x| canonical_params(&x.run.params))
+        .num("ridge", |x| x.run.ridge)
+        .int("neurons", |x| x.neurons)
+        .int("state_dim", |x| x.state_dim)
+        .int("trainable_params", |x| x.trainable)
+        .int("fixed_params", |x| x.fixed)
+        .num("ops_per_sample", |x| x.ops_per_sample)
+        .num("energy_per_estimate_nj", |x| x.energy_nj)
+        .num("val_mse", |x| x.val_mse)
+        .int("test_seeds", |x| x.seeds)
+        .num("test_mse_mean", |x| x.test_mse.0)
+        .num("test_mse_sd", |x| x.test_mse.1)
+        .num("test_r_mean", |x| x.test_r.0)
+        .num("test_r_sd", |x| x.test_r.1)
+        .write(&out.join("frontier.csv"))?;
     let rows: Vec<(&Search, usize, u64, &search::Scored)> =
         f.searches.iter().flat_map(|s| s.rungs.iter().enumerate().flat_map(move |(r, (seeds, c))| c.iter().map(move |c| (s, r, *seeds, c)))).collect();
-    let t = |g: &dyn Fn(&(&Search, usize, u64, &search::Scored)) -> String| rows.iter().map(g).collect::<Vec<_>>();
-    let i = |g: &dyn Fn(&(&Search, usize, u64, &search::Scored)) -> u64| rows.iter().map(g).collect::<Vec<_>>();
-    let n = |g: &dyn Fn(&(&Search, usize, u64, &search::Scored)) -> f64| rows.iter().map(g).collect::<Vec<_>>();
-    write_csv(
-        &out.join("frontier_search.csv"),
-        vec![
-            Col::Text("dataset", t(&|x| x.0.dataset.clone())),
-            Col::Text("model", t(&|x| x.0.model.clone())),
-            Col::Int("budget", i(&|x| x.0.budget as u64)),
-            Col::Int("rung", i(&|x| x.1 as u64)),
-            Col::Int("seeds", i(&|x| x.2)),
-            Col::Int("candidate", i(&|x| x.3.index as u64)),
-            Col::Num("val_mse", n(&|x| x.3.val_mse)),
-            Col::Text("kept", t(&|x| x.3.kept.to_string())),
-            Col::Num("ridge", n(&|x| x.3.model.ridge)),
-            Col::Text("params", t(&|x| canonical_params(&x.3.model.params))),
-        ],
-    )?;
+    Table::of(&rows)
+        .text("dataset", |x| &x.0.dataset)
+        .text("model", |x| &x.0.model)
+        .int("budget", |x| x.0.budget as u64)
+        .int("rung", |x| x.1 as u64)
+        .int("seeds", |x| x.2)
+        .int("candidate", |x| x.3.index as u64)
+        .num("val_mse", |x| x.3.val_mse)
+        .string("kept", |x| x.3.kept.to_string())
+        .num("ridge", |x| x.3.model.ridge)
+        .string("params", |x| canonical_params(&x.3.model.params))
+        .write(&out.join("frontier_search.csv"))?;
     super::convergence::write(&f.searches, &out.join("frontier_convergence.csv"))?;
     super::figures::fig_frontier::draw(&f, &out.join("fig_frontier.svg"))?;
     Ok(f)

@@ -14,7 +14,7 @@ use crate::selection::stages::{grid_cells, score};
 use crate::selection::RowIndex;
 
 use super::context::Ctx;
-use super::csv_table::{write as write_csv, Col};
+use super::csv_table::Table;
 
 /// One grid cell.
 #[derive(Debug, Clone)]
@@ -42,20 +42,16 @@ pub fn write(ctx: &Ctx, path: &Path) -> Result<Vec<GridCell>> {
         Some(g) => (g.model.clone(), g.x.param.clone(), g.y.param.clone()),
         None => Default::default(),
     };
-    let rep = |s: &String| vec![s.clone(); c.len()];
-    write_csv(
-        path,
-        vec![
-            Col::Text("model", rep(&model)),
-            Col::Text("x_param", rep(&xp)),
-            Col::Int("x", c.iter().map(|g| g.x as u64).collect()),
-            Col::Text("y_param", rep(&yp)),
-            Col::Int("y", c.iter().map(|g| g.y as u64).collect()),
-            Col::Int("seeds", c.iter().map(|g| g.seeds as u64).collect()),
-            Col::Num("val_mse_mean", c.iter().map(|g| g.mse.0).collect()),
-            Col::Num("val_mse_sd", c.iter().map(|g| g.mse.1).collect()),
-            Col::Num("silent_frac", c.iter().map(|g| g.silent).collect()),
-        ],
-    )?;
+    Table::of(&c)
+        .string("model", |_| model.clone())
+        .string("x_param", |_| xp.clone())
+        .int("x", |g| g.x as u64)
+        .string("y_param", |_| yp.clone())
+        .int("y", |g| g.y as u64)
+        .int("seeds", |g| g.seeds as u64)
+        .num("val_mse_mean", |g| g.mse.0)
+        .num("val_mse_sd", |g| g.mse.1)
+        .num("silent_frac", |g| g.silent)
+        .write(path)?;
     Ok(c)
 }

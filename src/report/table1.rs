@@ -13,7 +13,7 @@ use crate::error::Result;
 use crate::metrics::{LegMetrics, Metrics};
 
 use super::context::Ctx;
-use super::csv_table::{write as write_csv, Col};
+use super::csv_table::Table;
 use crate::results::{Part, ResultRow};
 use super::stats::mean_sd;
 
@@ -75,26 +75,27 @@ pub fn cells(ctx: &Ctx) -> Vec<Cell> {
     out
 }
 
+/// The columns every Table I–II cell carries after its identity: seeds and mean ± std of MSE,
+/// STD (%) and R.
+pub fn metric_columns<'a, T>(t: Table<'a, T>, cell: fn(&T) -> &Cell) -> Table<'a, T> {
+    t.int("seeds", move |x| cell(x).seeds as u64)
+        .num("mse_mean", move |x| cell(x).mse.0)
+        .num("mse_sd", move |x| cell(x).mse.1)
+        .num("std_pct_mean", move |x| cell(x).std_pct.0)
+        .num("std_pct_sd", move |x| cell(x).std_pct.1)
+        .num("r_mean", move |x| cell(x).r.0)
+        .num("r_sd", move |x| cell(x).r.1)
+}
+
 /// Write `table1.csv`.
 pub fn write(ctx: &Ctx, path: &Path) -> Result<Vec<Cell>> {
     let c = cells(ctx);
-    let text = |f: fn(&Cell) -> &String| c.iter().map(|x| f(x).clone()).collect::<Vec<_>>();
-    let num = |f: fn(&Cell) -> f64| c.iter().map(f).collect::<Vec<_>>();
-    write_csv(
-        path,
-        vec![
-            Col::Text("model", text(|x| &x.model)),
-            Col::Text("terrain", text(|x| &x.terrain)),
-            Col::Text("part", text(|x| &x.part)),
-            Col::Text("leg", text(|x| &x.leg)),
-            Col::Int("seeds", c.iter().map(|x| x.seeds as u64).collect()),
-            Col::Num("mse_mean", num(|x| x.mse.0)),
-            Col::Num("mse_sd", num(|x| x.mse.1)),
-            Col::Num("std_pct_mean", num(|x| x.std_pct.0)),
-            Col::Num("std_pct_sd", num(|x| x.std_pct.1)),
-            Col::Num("r_mean", num(|x| x.r.0)),
-            Col::Num("r_sd", num(|x| x.r.1)),
-        ],
-    )?;
+    Table::of(&c)
+        .text("model", |x| &x.model)
+        .text("terrain", |x| &x.terrain)
+        .text("part", |x| &x.part)
+        .text("leg", |x| &x.leg)
+        .with(|t| metric_columns(t, |x| x))
+        .write(path)?;
     Ok(c)
 }

@@ -14,8 +14,8 @@ use crate::error::Result;
 use crate::results::Part;
 
 use super::context::Ctx;
-use super::csv_table::{write as write_csv, Col};
-use super::table1::{aggregate, Cell};
+use super::csv_table::Table;
+use super::table1::{aggregate, metric_columns, Cell};
 
 /// A Table II cell: a Table I cell plus its scenario.
 #[derive(Debug, Clone)]
@@ -49,24 +49,13 @@ pub fn cells(ctx: &Ctx) -> Vec<FaultCell> {
 /// Write `table2.csv`.
 pub fn write(ctx: &Ctx, path: &Path) -> Result<Vec<FaultCell>> {
     let c = cells(ctx);
-    let text = |f: fn(&FaultCell) -> &String| c.iter().map(|x| f(x).clone()).collect::<Vec<_>>();
-    let num = |f: fn(&FaultCell) -> f64| c.iter().map(f).collect::<Vec<_>>();
-    write_csv(
-        path,
-        vec![
-            Col::Text("model", text(|x| &x.cell.model)),
-            Col::Text("terrain", text(|x| &x.cell.terrain)),
-            Col::Text("scenario", text(|x| &x.scenario)),
-            Col::Text("part", text(|x| &x.cell.part)),
-            Col::Text("leg", text(|x| &x.cell.leg)),
-            Col::Int("seeds", c.iter().map(|x| x.cell.seeds as u64).collect()),
-            Col::Num("mse_mean", num(|x| x.cell.mse.0)),
-            Col::Num("mse_sd", num(|x| x.cell.mse.1)),
-            Col::Num("std_pct_mean", num(|x| x.cell.std_pct.0)),
-            Col::Num("std_pct_sd", num(|x| x.cell.std_pct.1)),
-            Col::Num("r_mean", num(|x| x.cell.r.0)),
-            Col::Num("r_sd", num(|x| x.cell.r.1)),
-        ],
-    )?;
+    Table::of(&c)
+        .text("model", |x| &x.cell.model)
+        .text("terrain", |x| &x.cell.terrain)
+        .text("scenario", |x| &x.scenario)
+        .text("part", |x| &x.cell.part)
+        .text("leg", |x| &x.cell.leg)
+        .with(|t| metric_columns(t, |x| &x.cell))
+        .write(path)?;
     Ok(c)
 }

@@ -14,7 +14,7 @@ use crate::error::Result;
 use crate::results::{Part, ResultRow, REFERENCE_KIND};
 
 use super::context::Ctx;
-use super::csv_table::{write as write_csv, Col};
+use super::csv_table::Table;
 use super::stats::mean_sd;
 
 /// One cell.
@@ -83,21 +83,16 @@ pub fn cells(ctx: &Ctx) -> Vec<Cell> {
 /// Write `table3.csv`.
 pub fn write(ctx: &Ctx, path: &Path) -> Result<Vec<Cell>> {
     let c = cells(ctx);
-    let text = |f: fn(&Cell) -> &String| c.iter().map(|x| f(x).clone()).collect::<Vec<_>>();
-    let num = |f: fn(&Cell) -> f64| c.iter().map(f).collect::<Vec<_>>();
-    write_csv(
-        path,
-        vec![
-            Col::Text("model", text(|x| &x.model)),
-            Col::Text("train", text(|x| &x.train)),
-            Col::Text("test", text(|x| &x.test)),
-            Col::Int("seeds", c.iter().map(|x| x.seeds as u64).collect()),
-            Col::Num("mse_mean", num(|x| x.mse.0)),
-            Col::Num("mse_sd", num(|x| x.mse.1)),
-            Col::Num("r_mean", num(|x| x.r.0)),
-            Col::Num("r_sd", num(|x| x.r.1)),
-        ],
-    )?;
+    Table::of(&c)
+        .text("model", |x| &x.model)
+        .text("train", |x| &x.train)
+        .text("test", |x| &x.test)
+        .int("seeds", |x| x.seeds as u64)
+        .num("mse_mean", |x| x.mse.0)
+        .num("mse_sd", |x| x.mse.1)
+        .num("r_mean", |x| x.r.0)
+        .num("r_sd", |x| x.r.1)
+        .write(path)?;
     Ok(c)
 }
 
