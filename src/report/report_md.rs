@@ -60,9 +60,13 @@ pub fn render(ctx: &Ctx, t1: &[Cell], t2: &[FaultCell], grid: &[GridCell], eff: 
          Metrics are in units of the per-leg min–max-scaled GRF (training range = [0, 1]); STD = 100·std(|error|).\n",
         ctx.rows.len(), 100.0 * p.train_frac, 100.0 * p.val_frac, p.select_terrain, p.selection_seeds, p.seeds, c.figures.seed
     );
-    let _ = writeln!(s, "## Selected models\n\n| model | kind | params | ridge |\n|---|---|---|---|");
+    let _ = writeln!(s, "## Selected models\n\n| model | kind | params | GRF readout |\n|---|---|---|---|");
     for m in &ctx.selected {
-        let _ = writeln!(s, "| {} | {} | `{}` | {:e} |", m.name, m.kind, crate::results::canonical_params(&m.params), m.ridge);
+        let readout = match m.rls {
+            Some(r) => format!("RLS λ {}, δ {:e} (contact readout: ridge {:e})", r.lambda, r.delta, m.ridge),
+            None => format!("ridge {:e}", m.ridge),
+        };
+        let _ = writeln!(s, "| {} | {} | `{}` | {readout} |", m.name, m.kind, crate::results::canonical_params(&m.params));
     }
     let grid_n = crate::selection::stages::grid_cells(c).len();
     let search_n = c.search.as_ref().map(|s| s.trials).unwrap_or(0);
