@@ -27,6 +27,7 @@ use crate::atomic_file;
 use crate::error::{Error, Result};
 use crate::reservoir::lif::build::LifNet;
 use crate::reservoir::lif::engine::Engine;
+use crate::simd::Simd;
 use crate::reservoir::lif::neuron::{Consts, Propagators};
 use crate::reservoir::lif::{generators, Lif, LifParams};
 use crate::reservoir::check_inputs;
@@ -252,7 +253,7 @@ impl LifCase {
         let gens = generators(self.inputs.view(), self.net.n_in, self.onset, self.interval)?;
         let md = self.net.min_delay.max(1);
         let last_slice = ((self.n_steps.max(1) - 1) / md) * md;
-        let mut engine = Engine::new(&self.net, CurrentInput::new(&self.net.currents, &gens), last_slice);
+        let mut engine = Engine::new(&self.net, CurrentInput::new(&self.net.currents, &gens), last_slice, Simd::chosen()?);
         let all: Vec<usize> = (0..self.net.n).collect();
         let n_pat = self.inputs.nrows();
         let state = LiquidState::new(&all, self.net.n, self.first, self.interval, n_pat, self.window, self.tau);

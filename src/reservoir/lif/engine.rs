@@ -10,21 +10,21 @@
 //! [`Engine::new`], the loop allocates nothing.
 
 use super::build::LifNet;
-use super::neuron::step_fields;
+use super::pass::{self, ConstArrays, StateArrays};
 use crate::snn::current_input::CurrentInput;
 use crate::snn::ring::Ring;
 use crate::snn::sim::Observer;
 use crate::snn::time::stamp_ms;
 use crate::snn::tsodyks::Tsodyks;
+use crate::simd::Simd;
 
 /// A run in progress.
 #[derive(Debug, Clone)]
 pub struct Engine<'a> {
     net: &'a LifNet,
-    y: Vec<f64>,
-    i_ex: Vec<f64>,
-    i_in: Vec<f64>,
-    r: Vec<u32>,
+    simd: Simd,
+    consts: ConstArrays,
+    st: StateArrays,
     cur: Vec<f64>,
     ring_ex: Ring,
     ring_in: Ring,
@@ -40,16 +40,15 @@ pub struct Engine<'a> {
 }
 
 impl<'a> Engine<'a> {
-    /// A fresh run of `net` with the input `currents`; spikes of steps ≥ `deliver_before` are
-    /// not delivered.
-    pub fn new(net: &'a LifNet, currents: CurrentInput<'a>, deliver_before: u64) -> Self {
+    /// A fresh run of `net` with the input `currents`, its neuron pass on `simd`; spikes of
+    /// steps ≥ `deliver_before` are not delivered.
+    pub fn new(net: &'a LifNet, currents: CurrentInput<'a>, deliver_before: u64, simd: Simd) -> Self {
         let n = net.n;
         Engine {
             net,
-            y: net.v_init.clone(),
-            i_ex: vec![0.0; n],
-            i_in: vec![0.0; n],
-            r: vec![0; n],
+            simd,
+            consts: ConstArrays::new(&net.consts),
+            st: StateArrays::new(&net.v_init),
             cur: vec![0.0; n],
             ring_ex: Ring::new(n, net.max_delay),
             ring_in: Ring::new(n, net.max_delay),
@@ -75,7 +74,7 @@ impl<'a> Engine<'a> {
 
     /// Membrane potentials V_m − E_L now.
     pub fn v(&self) -> &[f64] {
-        &self.y
+        &self.st.y
     }
 
     /// The synapse states now (CSR order).
@@ -92,17 +91,8 @@ impl<'a> Engine<'a> {
             if m == self.currents.next {
                 self.currents.apply(m, &mut self.cur);
             }
-            {
-                let s_ex = self.ring_ex.row_mut(m);
-                let s_in = self.ring_in.row_mut(m);
-                let it = self.y.iter_mut().zip(self.i_ex.iter_mut()).zip(self.i_in.iter_mut()).zip(self.r.iter_mut());
-                for (i, (((y, ie), ii), r)) in it.enumerate() {
-                    if step_fields(&p, &net.consts[i], y, ie, ii, r, self.cur[i], s_ex[i], s_in[i]) {
-                        self.fired.push(i as u32);
-                    }
-                }
-                s_ex.fill(0.0);
-                s_in.fill(0.0);
+            if pass::step_all(self.simd, &p, &self.consts, &mut self.st, &self.cur, self.ring_ex.row_mut(m), self.ring_in.row_mut(m)) {
+                self.fired.extend(self.st.fired.iter().enumerate().filter(|(_, &f)| f != 0).map(|(i, _)| i as u32));
             }
             if !self.fired.is_empty() {
                 let stamp = m + 1;
@@ -126,7 +116,7 @@ impl<'a> Engine<'a> {
                 self.fired.clear();
             }
             if O::WANTS_STEP {
-                obs.step_end(m, &self.y, &self.y);
+                obs.step_end(m, &self.st.y, &self.st.y);
             }
         }
         self.m = self.m.max(until);

@@ -27,6 +27,7 @@ pub mod build;
 pub mod engine;
 pub mod neuron;
 pub mod params;
+pub mod pass;
 pub mod search;
 mod stream;
 
@@ -44,6 +45,7 @@ use crate::snn::current_input::CurrentInput;
 use crate::snn::liquid_state::LiquidState;
 use crate::snn::sim::{Observer, SpikeRecorder};
 use crate::snn::step_current::StepCurrent;
+use crate::simd::Simd;
 use crate::snn::time::{ms_to_steps, stamp_ms};
 use build::LifNet;
 use engine::Engine;
@@ -56,6 +58,8 @@ pub struct Lif {
     seed: u64,
     /// State column j reads neuron readout[j]: the excitatory neurons, then the inhibitory.
     readout: Vec<usize>,
+    /// The compiled level of the neuron pass (same bits on every level).
+    simd: Simd,
 }
 
 /// V_m at every readout (the `vm` state), as an observer.
@@ -124,12 +128,18 @@ impl Lif {
         }
         let net = build::build(&p, n_in, seed)?;
         let readout = (0..net.n).filter(|&i| !net.inh[i]).chain((0..net.n).filter(|&i| net.inh[i])).collect();
-        Ok(Lif { params: p, net, seed, readout })
+        Ok(Lif { params: p, net, seed, readout, simd: Simd::chosen()? })
     }
 
     /// For the GRF task's 12 torque channels.
     pub fn new(p: LifParams, seed: u64) -> Result<Self> {
         Lif::with_inputs(p, N_TORQUES, seed)
+    }
+
+    /// The same liquid with its neuron pass on `simd` (every level gives the same bits).
+    pub fn with_simd(mut self, simd: Simd) -> Lif {
+        self.simd = simd;
+        self
     }
 
     /// The parameters.
@@ -182,7 +192,7 @@ impl Lif {
         let n_steps = self.steps_for(n);
         let md = self.net.min_delay.max(1);
         let last_slice = ((n_steps.max(1) - 1) / md) * md;
-        let mut engine = Engine::new(&self.net, CurrentInput::new(&self.net.currents, &gens), last_slice);
+        let mut engine = Engine::new(&self.net, CurrentInput::new(&self.net.currents, &gens), last_slice, self.simd);
         let readout = &self.readout;
         let states = match p.state {
             LifState::Filtered => {

@@ -37,7 +37,7 @@ impl<'a> LifStepper<'a> {
         let (on, iv, first) = lif.grid();
         let net = &lif.net;
         let currents = CurrentInput::fed(&net.currents, net.n_in, 4);
-        let engine = Engine::new(net, currents, u64::MAX);
+        let engine = Engine::new(net, currents, u64::MAX, lif.simd);
         let readout = match p.state {
             LifState::Filtered => Readout::Filtered(LiquidState::streaming(&lif.readout, net.n, first, iv, ms_to_steps(p.state_window_ms) as u64, p.state_tau_ms)),
             LifState::Vm => Readout::Vm(VmSampler::new(&lif.readout, first, iv, usize::MAX, false)),

@@ -53,6 +53,24 @@ fn runs_are_deterministic_and_the_column_is_active() {
     assert_ne!(bits(&other.run(x.view()).unwrap().states), bits(&a.states));
 }
 
+/// The whole liquid gives the same states and synapse states on every compiled level of the
+/// neuron pass (the pass itself is checked lane by lane in `pass.rs`).
+#[test]
+fn every_simd_level_gives_the_same_run() {
+    let x = ramp(30);
+    let bits = |s: &Array2<f64>| s.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    let runs: Vec<(Vec<u64>, u64)> = crate::simd::Simd::available()
+        .into_iter()
+        .map(|simd| {
+            let r = Lif::new(LifParams::default(), 5).unwrap().with_simd(simd).run(x.view()).unwrap();
+            (bits(&r.states), r.ops.synaptic_events)
+        })
+        .collect();
+    assert!(runs.len() >= 2, "scalar and baseline at least");
+    assert!(runs.iter().all(|r| *r == runs[0]), "levels differ");
+    assert!(runs[0].1 > 0);
+}
+
 #[test]
 fn stepper_gives_the_batch_states_for_both_readouts() {
     for state in [LifState::Filtered, LifState::Vm] {
