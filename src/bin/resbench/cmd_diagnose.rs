@@ -1,17 +1,11 @@
 use resbench::diagnostics::{self, Options};
-use resbench::reservoir::{self, params};
+
+use crate::model_args::ModelArgs;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Registered model name (see `resbench list`).
-    #[arg(long)]
-    model: String,
-    /// Model hyperparameter, repeatable: --set n_exc=14 --set n_inh=4.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    sets: Vec<String>,
-    /// Seed of the model and of the probe inputs.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
+    #[command(flatten)]
+    model: ModelArgs,
     /// Samples after the washout for the memory capacity.
     #[arg(long, default_value_t = Options::default().samples)]
     samples: usize,
@@ -24,11 +18,11 @@ pub struct Args {
 }
 
 pub fn main(a: Args) -> resbench::Result<()> {
-    let model = reservoir::build(&a.model, &params::parse_sets(&a.sets)?, a.seed)?;
+    let model = a.model.build()?;
     let opts = Options { samples: a.samples, max_lag: a.max_lag, ..Options::default() };
-    let d = diagnostics::diagnose(model.as_ref(), &opts, a.seed)?;
+    let d = diagnostics::diagnose(model.as_ref(), &opts, a.model.seed)?;
     let m = &d.memory;
-    println!("model {} (seed {}): {} state features, numerical rank {}, {} samples", model.name(), a.seed, model.state_dim(), m.rank, m.samples);
+    println!("model {} (seed {}): {} state features, numerical rank {}, {} samples", model.name(), a.model.seed, model.state_dim(), m.rank, m.samples);
     println!("memory capacity MC = {:.3} (k = 0…{}; adjusted R², Jaeger 2001)", m.total, a.max_lag);
     let show: Vec<String> = m.per_lag.iter().take(11).enumerate().map(|(k, v)| format!("{k}:{v:.3}")).collect();
     println!("  MC_k, k ≤ 10: {}", show.join(" "));

@@ -1,20 +1,14 @@
 use resbench::cpu_time::measure;
-use resbench::reservoir::{self, params};
+
+use crate::model_args::ModelArgs;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Registered model (`resbench list`).
-    #[arg(long)]
-    model: String,
+    #[command(flatten)]
+    model: ModelArgs,
     /// Input samples (rows).
     #[arg(long, default_value_t = 5000)]
     samples: usize,
-    /// Model hyperparameter, repeatable: --set units=100.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    sets: Vec<String>,
-    /// Master seed.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
     /// Runs; the best is printed.
     #[arg(long, default_value_t = 7)]
     repeats: usize,
@@ -22,7 +16,7 @@ pub struct Args {
 
 /// Best-of-R CPU seconds of one `run` over a deterministic input in the model's encoded range.
 pub fn main(a: Args) -> resbench::Result<()> {
-    let model = reservoir::build(&a.model, &params::parse_sets(&a.sets)?, a.seed)?;
+    let model = a.model.build()?;
     let (rows, cols) = (a.samples.max(1), model.input_dim());
     let centre = if model.encoding() == resbench::data::encoding::Encoding::CURRENT_PA { 25.0 } else { 0.0 };
     let half = if centre > 0.0 { 25.0 } else { 1.0 };

@@ -4,28 +4,16 @@ use resbench::data::csv;
 use resbench::deploy::{train, TrainSpec};
 use resbench::readout::{Ridge, Rls};
 use resbench::report::console::leg_table;
-use resbench::reservoir::params;
+
+use crate::model_args::{FitArgs, ModelArgs};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Dataset CSV (schema: t_s, tau_<leg>_<joint> ×12, grf_<leg> ×4).
-    #[arg(long)]
-    dataset: PathBuf,
-    /// Registered model name (see `resbench list`).
-    #[arg(long)]
-    model: String,
-    /// Model hyperparameter, repeatable: --set sr=0.9 --set units=200.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    sets: Vec<String>,
-    /// Reservoir seed.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Fraction of samples (from the start) used for training; the rest is the test split.
-    #[arg(long, default_value_t = 0.8, allow_negative_numbers = true)]
-    train_frac: f64,
-    /// Readout ridge k (≥ 0; 0 = least squares), GRF and contact readouts.
-    #[arg(long, default_value_t = Ridge::default().ridge, allow_negative_numbers = true)]
-    ridge: f64,
+    #[command(flatten)]
+    model: ModelArgs,
+    // `--ridge` is the contact readout's ridge too.
+    #[command(flatten)]
+    fit: FitArgs,
     /// Train the GRF readout by recursive least squares instead of ridge.
     #[arg(long)]
     rls: bool,
@@ -41,16 +29,16 @@ pub struct Args {
 }
 
 pub fn main(a: Args) -> resbench::Result<()> {
-    let ds = csv::read_dataset(&a.dataset, 20)?;
-    let params = params::parse_sets(&a.sets)?;
+    let ds = csv::read_dataset(&a.fit.dataset, 20)?;
+    let params = a.model.params()?;
     let rls = a.rls.then_some(Rls { lambda: a.lambda, delta: a.delta });
     let spec = TrainSpec {
         dataset: &ds,
-        kind: &a.model,
+        kind: &a.model.model,
         params: &params,
-        seed: a.seed,
-        train_frac: a.train_frac,
-        ridge: Ridge { ridge: a.ridge },
+        seed: a.model.seed,
+        train_frac: a.fit.train_frac,
+        ridge: Ridge { ridge: a.fit.ridge },
         rls,
     };
     let est = train(&spec)?;
@@ -60,7 +48,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
         "trained {} (seed {}) on {}: {} train / {} test samples, {} state features, GRF readout {}; wrote {}",
         b.kind,
         b.seed,
-        a.dataset.display(),
+        a.fit.dataset.display(),
         b.dataset.split.train.len(),
         b.dataset.split.test.len(),
         b.state_dim,

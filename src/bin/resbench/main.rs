@@ -17,6 +17,7 @@ mod cmd_slurm;
 mod cmd_synthetic;
 mod cmd_time;
 mod cmd_train;
+mod model_args;
 mod shard_args;
 
 use clap::{Parser, Subcommand};
