@@ -108,20 +108,30 @@ pub fn run_trial(model: &dyn Reservoir, spec: &TrialSpec) -> Result<TrialOutcome
 /// Run one trial and keep what it fitted.
 pub fn fit_trial(model: &dyn Reservoir, spec: &TrialSpec) -> Result<FittedTrial> {
     let start = Instant::now();
-    let inputs = trial_inputs(model, spec)?;
+    let (encoding, inputs) = encoded_inputs(model, spec)?;
     let run = model.run(inputs.view())?;
-    finish_fit(model, spec, run, start.elapsed().as_secs_f64())
-}
-
-/// The input encoding of a trial, fitted on the fault-free training torques.
-fn encoding(model: &dyn Reservoir, spec: &TrialSpec) -> FittedEncoding {
-    model.encoding().fit_on(spec.dataset.torques.view(), spec.split.train.clone())
+    let (outcome, r) = finish(model, spec, run, start.elapsed().as_secs_f64())?;
+    Ok(FittedTrial {
+        outcome,
+        encoding,
+        scaler: r.scaler,
+        readout: r.readout,
+        fit_rows: r.fit_rows,
+        contact_threshold: r.contact_threshold,
+        contact_readout: r.contact_readout,
+    })
 }
 
 /// Steps 1–2: the checked split and washout, and the encoded inputs with the scenario's faults.
 /// They depend on the model only through its encoding and washout, not on the readout, so trials
 /// that differ only in the ridge share them and the run.
 pub fn trial_inputs(model: &dyn Reservoir, spec: &TrialSpec) -> Result<Array2<f64>> {
+    encoded_inputs(model, spec).map(|(_, x)| x)
+}
+
+/// [`trial_inputs`] and the input encoding they were made with (fitted on the fault-free
+/// training torques).
+fn encoded_inputs(model: &dyn Reservoir, spec: &TrialSpec) -> Result<(FittedEncoding, Array2<f64>)> {
     let ds = spec.dataset;
     let n = ds.len();
     let split = &spec.split;
@@ -136,21 +146,31 @@ pub fn trial_inputs(model: &dyn Reservoir, spec: &TrialSpec) -> Result<Array2<f6
             &format!("fewer than the {} training samples (minus 2)", split.train.len()),
         ));
     }
-    let enc = encoding(model, spec);
+    let enc = model.encoding().fit_on(ds.torques.view(), split.train.clone());
     let mut torques = ds.torques.clone();
     for f in &spec.faults {
         f.apply(torques.view_mut())?;
     }
-    Ok(enc.apply(torques.view()))
+    let inputs = enc.apply(torques.view());
+    Ok((enc, inputs))
 }
 
 /// Steps 4–6 on the reservoir `run` of [`trial_inputs`] (which took `run_s` seconds).
 pub fn finish_trial(model: &dyn Reservoir, spec: &TrialSpec, run: Run, run_s: f64) -> Result<TrialOutcome> {
-    finish_fit(model, spec, run, run_s).map(|f| f.outcome)
+    finish(model, spec, run, run_s).map(|(o, _)| o)
+}
+
+/// The readouts and scaler a trial fitted, beside its outcome.
+struct Readouts {
+    scaler: MinMax,
+    readout: FittedRidge,
+    fit_rows: std::ops::Range<usize>,
+    contact_threshold: f64,
+    contact_readout: FittedRidge,
 }
 
 /// As [`finish_trial`], keeping what was fitted.
-fn finish_fit(model: &dyn Reservoir, spec: &TrialSpec, run: Run, run_s: f64) -> Result<FittedTrial> {
+fn finish(model: &dyn Reservoir, spec: &TrialSpec, run: Run, run_s: f64) -> Result<(TrialOutcome, Readouts)> {
     let ds = spec.dataset;
     let n = ds.len();
     let split = &spec.split;
@@ -181,15 +201,14 @@ fn finish_fit(model: &dyn Reservoir, spec: &TrialSpec, run: Run, run_s: f64) -> 
         timings: Timings { run_s, fit_s },
         contact: scored.contact,
     };
-    Ok(FittedTrial {
-        outcome,
-        encoding: encoding(model, spec),
+    let r = Readouts {
         scaler: scored.scaler,
         readout: scored.readout,
         fit_rows: scored.fit_rows,
         contact_threshold: scored.contact_threshold,
         contact_readout: scored.contact_readout,
-    })
+    };
+    Ok((outcome, r))
 }
 
 /// What the readout made of a trial's states.
