@@ -15,6 +15,7 @@
 //! delivered), and those deliveries land after the last readout, so no state sees them.
 
 use super::params::{Gap, StateKind};
+use super::stimulus::Protocol;
 use super::Lsm;
 use crate::error::{Error, Result};
 use crate::reservoir::stream::{check_finite, check_step, Stepper};
@@ -32,11 +33,7 @@ pub(super) struct LsmStepper<'a> {
     engine: Engine<'a>,
     noise: Poisson,
     state: LiquidState,
-    /// First onset and interval (steps), stimulus length (steps), whether a zero gap follows.
-    onset: u64,
-    interval: u64,
-    length: u64,
-    zero_gap: bool,
+    protocol: Protocol,
     first_readout: u64,
     samples: u64,
 }
@@ -44,20 +41,14 @@ pub(super) struct LsmStepper<'a> {
 impl<'a> LsmStepper<'a> {
     pub(super) fn new(lsm: &'a Lsm) -> Result<Self> {
         let p = &lsm.params;
-        let (on, iv, len) = (ms_to_steps(p.t0_ms), ms_to_steps(p.stim_interval_ms), ms_to_steps(p.stim_length_ms));
-        if on < 1 || iv < 1 || len < 1 || len > iv {
-            return Err(Error::param(
-                "protocol",
-                format!("t0 {}, interval {}, length {}", p.t0_ms, p.stim_interval_ms, p.stim_length_ms),
-                "t0 ≥ 0.1 ms, 0 < length ≤ interval",
-            ));
-        }
+        let protocol = Protocol::new(p.t0_ms, p.stim_interval_ms, p.stim_length_ms, p.gap == Gap::Hold)?;
+        let (on, iv, len) = (protocol.onset, protocol.interval, protocol.length);
         let (first, interval, _) = lsm.schedule(1);
         let net = &lsm.net;
         // The changes of pattern k + 1 are fed after the readout of pattern k: they must not be
         // needed earlier (the state of pattern k would depend on the next sample).
         let d_min = net.currents().iter().map(|c| c.delay as u64).min().unwrap_or(u64::MAX);
-        if (on as u64 + iv as u64).saturating_add(d_min) < first {
+        if (on + iv).saturating_add(d_min) < first {
             return Err(Error::param(
                 "readout_delay_ms",
                 p.readout_delay_ms,
@@ -78,10 +69,7 @@ impl<'a> LsmStepper<'a> {
             engine,
             noise,
             state,
-            onset: on as u64,
-            interval: iv as u64,
-            length: len as u64,
-            zero_gap: p.gap == Gap::Zero && len < iv,
+            protocol,
             first_readout: first,
             samples: 0,
         })
@@ -107,15 +95,13 @@ impl Stepper for LsmStepper<'_> {
         check_step("lsm", k, input, self.lsm.n_in, out, self.lsm.readout.len())?;
         check_finite("lsm", k, input)?;
         let now = self.engine.now();
-        let o = self.onset + self.interval * k;
         let currents = self.engine.currents_mut();
         for (c, &x) in input.iter().enumerate() {
-            currents.feed(c, o, x, now)?;
-            if self.zero_gap {
-                currents.feed(c, o + self.length, 0.0, now)?;
+            for (stamp, v) in self.protocol.changes(k, x) {
+                currents.feed(c, stamp, v, now)?;
             }
         }
-        let readout = self.first_readout + self.interval * k;
+        let readout = self.first_readout + self.protocol.interval * k;
         self.engine.advance(readout, &mut self.noise, &mut self.state)?;
         let (ws, ls) = match self.state.row() {
             Some(row) if self.state.emitted() as u64 == k + 1 => row,
