@@ -1,4 +1,5 @@
-//! The lockstep batch engine (`resbench::snn::batch`) against one network at a time: K = 1, 4,
+//! The batch engine (`resbench::snn::batch`, K networks with their neuron state as one structure of
+//! arrays) against one network at a time: K = 1, 4,
 //! 16 paper LSMs (seeds 1..=K, 14 E + 4 I, 500 patterns = 300,010 steps each), both paths in one
 //! run. Throughput is in networks, so the two `thrpt` lines of one K compare directly; their
 //! ratio is also printed (a quick timing of one pass each, outside criterion).

@@ -1,6 +1,7 @@
-//! The lockstep batch path (`snn::batch`, `Reservoir::run_batch`, `reservoir::run_all`) against
-//! one run at a time: for networks that differ in size, seed, input length and SIMD level, every
-//! state, count, spike stamp and final synapse state is bit for bit the single run's.
+//! The batch path (`snn::batch`: K networks with their neuron state as one structure of arrays;
+//! `Reservoir::run_batch`, `reservoir::run_all`) against one run at a time: for networks that
+//! differ in size, neuron parameters, seed, input length and SIMD level, every state, count,
+//! spike stamp and final synapse state is bit for bit the single run's.
 
 use ndarray::Array2;
 use rand::{RngExt, SeedableRng};
@@ -54,6 +55,31 @@ fn lsm_batch_is_every_single_run_on_every_simd_level() {
             assert_eq!(b.ops, single.ops, "{} counts differ on {}", m.params().n_exc, simd.name());
             assert!(single.ops.synaptic_events > 0, "the liquid is not silent: the test compares something");
         }
+    }
+}
+
+/// Networks of one size whose neuron parameters differ (a grid or a search over the neuron):
+/// the batch updates them in one array with each block's own parameters, and consecutive
+/// blocks with the same parameters in one loop; every network keeps its single run's bits.
+#[test]
+fn lsm_batch_with_different_neuron_parameters_is_every_single_run() {
+    let x = currents(70, 12, 21);
+    let variants = [(0.02, 2.0, 1u64), (0.02, 2.0, 2), (0.1, 2.0, 3), (0.02, 8.0, 4), (0.02, 8.0, 5), (0.02, 2.0, 6)];
+    for simd in Simd::available() {
+        let models: Vec<Lsm> = variants
+            .iter()
+            .map(|&(a, d, seed)| Lsm::new(LsmParams { izh_a: a, izh_d: d, ..LsmParams::default() }, seed).unwrap().with_simd(simd))
+            .collect();
+        let group: Vec<(&dyn Reservoir, _)> = models.iter().map(|m| (m as &dyn Reservoir, x.view())).collect();
+        let batch = models[0].run_batch(&group).expect("LSMs on one level batch").unwrap();
+        let mut differ = false;
+        for (k, (m, b)) in models.iter().zip(&batch).enumerate() {
+            let single = m.run(x.view()).unwrap();
+            assert_eq!(bits(&b.states), bits(&single.states), "network {k} on {}", simd.name());
+            assert_eq!(b.ops, single.ops, "network {k} on {}", simd.name());
+            differ |= k > 0 && bits(&b.states) != bits(&batch[0].states);
+        }
+        assert!(differ, "the networks differ, so a mix-up between blocks would show");
     }
 }
 

@@ -1,81 +1,42 @@
-//! Many independent runs in one loop: [`advance_all`] advances K engines (seeds, grid cells or
-//! search candidates; any networks) step by step in lockstep, engine after engine inside every
-//! step, instead of one run after the other.
+//! Many independent runs in one loop, with their neuron state as a structure of arrays: K
+//! networks (seeds, grid cells or search candidates; any sizes and parameters) keep V, U, I, the
+//! spike input and the spike flags of all their neurons in one array each, network after network
+//! (block k holds network k's neurons, padded to [`izhikevich::LANES`]), so that the neuron
+//! update of a step is one vectorised loop over all K·N neurons.
 //!
-//! Why: one run of a small liquid is latency-bound. Step m + 1 of a network needs its V_m of
-//! step m, so the neuron update's chain of ≈ 13 dependent floating-point operations (plus the
-//! event checks around it) is paid once per step whatever the vector width. K independent
-//! networks stepped in turn give the out-of-order core K independent chains to overlap.
+//! Why: one run of a small liquid is latency-bound. Step m + 1 of a network needs its V of
+//! step m, so the neuron update's chain of ≈ 13 dependent floating-point operations is paid once
+//! per step whatever the vector width, and a 30-neuron network fills four AVX-512 registers. The
+//! K·N updates of one step of K networks are independent: one loop over them is bound by
+//! arithmetic throughput instead of that chain.
 //!
-//! Bit-identity: every engine performs exactly the operations of its own [`Engine::advance`]
-//! (the step is one function, `engine::step_body`, called by both loops), on its own buffers,
-//! trains and observer; nothing is shared between engines, so the interleaving cannot change a
-//! single bit of any run (`tests/batch.rs` compares states, counts and synapse states).
+//! Per step m, with the step's two halves written once in [`Part`] (`engine.rs`) and used by the
+//! single loop too:
+//!
+//! 1. for every network whose run is not over: its generator currents, external train events
+//!    and spike ring slot m into its block of I and the spike input ([`Part::inputs`]);
+//! 2. the neuron update ([`izhikevich::step_all`], the single loop's function) over every
+//!    range of consecutive blocks with the same neuron parameters: one range for K seeds of one
+//!    model;
+//! 3. for every network whose run is not over: its spike scan, deliveries into its own ring and
+//!    tsodyks synapses, and its observer ([`Part::outputs`], [`Observer::step_end`]).
+//!
+//! Bit-identity: every neuron gets the operations of [`izhikevich::step`] on its own values,
+//! whatever array it sits in; everything else of a network (ring, synapses, trains, counts,
+//! observer) is its own and runs the single loop's code in the single loop's order. So each
+//! network's states, spikes, counts and synapse states are bit for bit those of its own run
+//! (`tests/batch.rs`). A network whose run is over keeps being updated in step 2 (its results
+//! are no longer read, nothing is delivered), so the loop needs no compaction.
 
-use super::engine::{step_body, Engine};
+use super::engine::Part;
+use super::izhikevich::{self, IzhParams};
 use super::network::Network;
 use super::poisson::Trains;
-use super::sim::{start, Observer, Outcome};
+use super::sim::{whole_run, Observer, Outcome};
 use super::step_current::StepCurrent;
+use super::time::H;
 use crate::error::{Error, Result};
 use crate::simd::{Path, Simd};
-
-/// Advance `engines[k]` to step `until[k]` with its trains `trains[k]` and observer `obs[k]`,
-/// all in one loop. Every engine must be at the same step ([`Engine::now`]) and on the same
-/// SIMD level; the slices must have the same length. On an error (a train that is not strictly
-/// increasing) the engines are left part-way: rerun them one at a time to find which.
-pub fn advance_all<T: Trains, O: Observer>(engines: &mut [Engine], until: &[u64], trains: &mut [T], obs: &mut [O]) -> Result<()> {
-    let k = engines.len();
-    if until.len() != k || trains.len() != k || obs.len() != k {
-        return Err(Error::param("batch", format!("{k} engines, {} ends, {} trains, {} observers", until.len(), trains.len(), obs.len()), "one end, train source and observer per engine"));
-    }
-    let Some(first) = engines.first() else { return Ok(()) };
-    let (now, simd) = (first.m, first.simd);
-    if let Some(e) = engines.iter().find(|e| e.m != now || e.simd != simd) {
-        return Err(Error::param("batch engine", format!("step {} on {:?}", e.m, e.simd), &format!("every engine at step {now} on {simd:?}")));
-    }
-    match simd.path() {
-        Path::Scalar => all_body::<T, O, true>(engines, until, trains, obs),
-        Path::Baseline => all_body::<T, O, false>(engines, until, trains, obs),
-        // SAFETY: a `Simd` with this path exists only if the CPU has AVX2 (and FMA), checked by
-        // `crate::simd` before constructing it; every engine is on that level (checked above).
-        #[cfg(target_arch = "x86_64")]
-        Path::Avx2 => unsafe { all_avx2(engines, until, trains, obs) },
-        // SAFETY: as above, for AVX-512F.
-        #[cfg(target_arch = "x86_64")]
-        Path::Avx512 => unsafe { all_avx512(engines, until, trains, obs) },
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn all_avx512<T: Trains, O: Observer>(e: &mut [Engine], until: &[u64], trains: &mut [T], obs: &mut [O]) -> Result<()> {
-    all_body::<T, O, false>(e, until, trains, obs)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn all_avx2<T: Trains, O: Observer>(e: &mut [Engine], until: &[u64], trains: &mut [T], obs: &mut [O]) -> Result<()> {
-    all_body::<T, O, false>(e, until, trains, obs)
-}
-
-/// The lockstep loop: in every step, each engine whose end is not reached does its step.
-#[inline(always)]
-fn all_body<T: Trains, O: Observer, const SCALAR: bool>(engines: &mut [Engine], until: &[u64], trains: &mut [T], obs: &mut [O]) -> Result<()> {
-    let now = engines[0].m;
-    let common = until.iter().copied().min().unwrap_or(now).max(now);
-    for m in now..common {
-        for ((e, t), o) in engines.iter_mut().zip(trains.iter_mut()).zip(obs.iter_mut()) {
-            step_body::<T, O, SCALAR>(e, m, t, o)?;
-        }
-    }
-    // the longer runs finish one at a time (their remaining steps are not interleaved)
-    for (((e, &end), t), o) in engines.iter_mut().zip(until).zip(trains.iter_mut()).zip(obs.iter_mut()) {
-        e.m = common;
-        super::engine::advance_body::<T, O, SCALAR>(e, end, t, o)?;
-    }
-    Ok(())
-}
 
 /// One whole run of a batch: the network, its steps and its generators (as for
 /// [`super::sim::simulate_on`]).
@@ -89,18 +50,137 @@ pub struct Job<'a> {
     pub gens: &'a [StepCurrent],
 }
 
-/// [`super::sim::simulate_on`] for every job in one lockstep loop: `outcomes[k]` is bit for bit
-/// the outcome of `simulate_on(simd, jobs[k].net, jobs[k].n_steps, jobs[k].gens, &mut trains[k],
-/// &mut obs[k])`, and the trains and observers are left as that call leaves them.
+/// K runs in progress, neuron state interleaved by blocks (see the module docs).
+struct Batch<'a> {
+    parts: Vec<Part<'a>>,
+    /// Block k is `off[k] .. off[k + 1]` of the neuron arrays.
+    off: Vec<usize>,
+    /// Ranges of consecutive blocks with bit-identical neuron parameters.
+    ranges: Vec<(usize, usize, IzhParams)>,
+    v: Vec<f64>,
+    u: Vec<f64>,
+    cur: Vec<f64>,
+    s_in: Vec<f64>,
+    spk: Vec<u8>,
+    /// Steps of each run.
+    until: Vec<u64>,
+}
+
+fn same_bits(a: &IzhParams, b: &IzhParams) -> bool {
+    let f = |p: &IzhParams| [p.a, p.b, p.c, p.d, p.v_th, p.i_e, p.v_min, p.v_init].map(f64::to_bits);
+    f(a) == f(b)
+}
+
+impl<'a> Batch<'a> {
+    fn new<T: Trains>(jobs: &[Job<'a>], trains: &mut [T]) -> Result<Self> {
+        let mut off = vec![0usize];
+        let mut parts = Vec::with_capacity(jobs.len());
+        let mut ranges: Vec<(usize, usize, IzhParams)> = vec![];
+        for (j, t) in jobs.iter().zip(trains.iter_mut()) {
+            let (currents, last_slice) = whole_run(j.net, j.n_steps, j.gens)?;
+            parts.push(Part::new(j.net, currents, t, last_slice));
+            let lo = *off.last().expect("starts with 0");
+            let hi = lo + j.net.n.next_multiple_of(izhikevich::LANES);
+            off.push(hi);
+            match ranges.last_mut() {
+                Some(r) if same_bits(&r.2, &j.net.izh) => r.1 = hi,
+                _ => ranges.push((lo, hi, j.net.izh)),
+            }
+        }
+        let total = *off.last().expect("starts with 0");
+        let (mut v, mut u) = (vec![0.0; total], vec![0.0; total]);
+        for (k, j) in jobs.iter().enumerate() {
+            v[off[k]..off[k + 1]].fill(j.net.izh.v_init);
+            u[off[k]..off[k + 1]].fill(j.net.u_init.value());
+        }
+        Ok(Batch {
+            parts,
+            off,
+            ranges,
+            v,
+            u,
+            cur: vec![0.0; total],
+            s_in: vec![0.0; total],
+            spk: vec![0u8; total],
+            until: jobs.iter().map(|j| j.n_steps).collect(),
+        })
+    }
+}
+
+/// [`super::sim::simulate_on`] for every job in one loop: `outcomes[k]` is bit for bit the
+/// outcome of `simulate_on(simd, jobs[k].net, jobs[k].n_steps, jobs[k].gens, &mut trains[k],
+/// &mut obs[k])`, and the trains and observers are left as that call leaves them. On an error
+/// (a train that is not strictly increasing) the runs are left part-way: rerun them one at a
+/// time to find which.
 pub fn simulate_all_on<T: Trains, O: Observer>(simd: Simd, jobs: &[Job], trains: &mut [T], obs: &mut [O]) -> Result<Vec<Outcome>> {
-    if trains.len() != jobs.len() {
-        return Err(Error::param("batch", format!("{} jobs, {} train sources", jobs.len(), trains.len()), "one train source per job"));
+    if trains.len() != jobs.len() || obs.len() != jobs.len() {
+        return Err(Error::param("batch", format!("{} jobs, {} train sources, {} observers", jobs.len(), trains.len(), obs.len()), "one train source and observer per job"));
     }
-    let mut engines = Vec::with_capacity(jobs.len());
-    for (j, t) in jobs.iter().zip(trains.iter_mut()) {
-        engines.push(start(simd, j.net, j.n_steps, j.gens, t)?);
+    let mut b = Batch::new(jobs, trains)?;
+    match simd.path() {
+        Path::Scalar => body::<T, O, true>(&mut b, trains, obs),
+        Path::Baseline => body::<T, O, false>(&mut b, trains, obs),
+        // SAFETY: a `Simd` with this path exists only if the CPU has AVX2 (and FMA), checked by
+        // `crate::simd` before constructing it; the callee enables AVX2 only.
+        #[cfg(target_arch = "x86_64")]
+        Path::Avx2 => unsafe { body_avx2(&mut b, trains, obs) },
+        // SAFETY: as above, for AVX-512F.
+        #[cfg(target_arch = "x86_64")]
+        Path::Avx512 => unsafe { body_avx512(&mut b, trains, obs) },
+    }?;
+    Ok(b.parts.into_iter().zip(&b.until).map(|(p, &m)| p.finish(m)).collect())
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn body_avx512<T: Trains, O: Observer>(b: &mut Batch, trains: &mut [T], obs: &mut [O]) -> Result<()> {
+    body::<T, O, false>(b, trains, obs)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn body_avx2<T: Trains, O: Observer>(b: &mut Batch, trains: &mut [T], obs: &mut [O]) -> Result<()> {
+    body::<T, O, false>(b, trains, obs)
+}
+
+/// The loop of steps 1–3 above, until the longest run is over.
+#[inline(always)]
+fn body<T: Trains, O: Observer, const SCALAR: bool>(b: &mut Batch, trains: &mut [T], obs: &mut [O]) -> Result<()> {
+    let Batch { parts, off, ranges, v, u, cur, s_in, spk, until } = b;
+    let end = until.iter().copied().max().unwrap_or(0);
+    for m in 0..end {
+        for (k, (p, t)) in parts.iter_mut().zip(trains.iter_mut()).enumerate() {
+            if m < until[k] {
+                let (lo, hi) = (off[k], off[k + 1]);
+                p.inputs(m, t, &mut cur[lo..hi], &mut s_in[lo..hi])?;
+            }
+        }
+        let mut any = false;
+        for &(lo, hi, ref p) in ranges.iter() {
+            let (v, u, cur, s_in, spk) = (&mut v[lo..hi], &mut u[lo..hi], &cur[lo..hi], &mut s_in[lo..hi], &mut spk[lo..hi]);
+            any |= if SCALAR { izhikevich::step_all_scalar(p, H, v, u, cur, s_in, spk) } else { izhikevich::step_all(p, H, v, u, cur, s_in, spk) };
+        }
+        if any || O::WANTS_STEP {
+            for (k, (p, o)) in parts.iter_mut().zip(obs.iter_mut()).enumerate() {
+                if m >= until[k] {
+                    continue;
+                }
+                let lo = off[k];
+                if any {
+                    // this network's flags as words, OR-ed without branches: one branch per
+                    // network (as the single loop's `any`), not one per flag word
+                    let flags = &spk[lo..off[k + 1]];
+                    let (words, _) = flags.as_chunks::<8>();
+                    if words.iter().fold(0u64, |a, w| a | u64::from_le_bytes(*w)) != 0 {
+                        p.outputs(m, flags, o);
+                    }
+                }
+                if O::WANTS_STEP {
+                    let n = p.net.n;
+                    o.step_end(m, &v[lo..lo + n], &u[lo..lo + n]);
+                }
+            }
+        }
     }
-    let until: Vec<u64> = jobs.iter().map(|j| j.n_steps).collect();
-    advance_all(&mut engines, &until, trains, obs)?;
-    Ok(engines.into_iter().map(Engine::finish).collect())
+    Ok(())
 }

@@ -26,17 +26,30 @@ use super::tsodyks::{Factors, Tsodyks};
 use crate::error::{Error, Result};
 use crate::simd::{Path, Simd};
 
-/// A run in progress. Neuron arrays are padded to a multiple of [`izhikevich::LANES`] with idle
+/// A run in progress: the neuron arrays ([`izhikevich`]) and the rest of the run's state
+/// ([`Part`]). Neuron arrays are padded to a multiple of [`izhikevich::LANES`] with idle
 /// neurons (no input, never read, never delivered).
 #[derive(Debug, Clone)]
 pub struct Engine<'a> {
-    net: &'a Network,
+    part: Part<'a>,
     pub(super) simd: Simd,
     v: Vec<f64>,
     u: Vec<f64>,
     cur: Vec<f64>,
     s_in: Vec<f64>,
     spk: Vec<u8>,
+    /// The next step to simulate.
+    pub(super) m: u64,
+}
+
+/// Everything of a run but its neuron arrays: the events into the neurons (generator currents,
+/// external trains, the spike ring) and out of them (spike scan, static and tsodyks
+/// deliveries), with the counts. The single loop ([`Engine`]) and the batch of many networks
+/// ([`super::batch`], whose neuron arrays are interleaved) both drive it through
+/// [`Part::inputs`] and [`Part::outputs`], the one place each half of the step is written.
+#[derive(Debug, Clone)]
+pub(super) struct Part<'a> {
+    pub(super) net: &'a Network,
     fired: Vec<u32>,
     spike_ring: EventRing,
     tso: Vec<Tsodyks>,
@@ -46,17 +59,13 @@ pub struct Engine<'a> {
     next_ext: u64,
     /// Spikes of steps ≥ this are not delivered (NEST's last slice, see [`super::sim`]).
     deliver_before: u64,
-    /// The next step to simulate.
-    pub(super) m: u64,
     st: Stats,
 }
 
-impl<'a> Engine<'a> {
-    /// A run of `net` from its initial state with the current inputs `currents`, pulling the
-    /// first event of every external train from `trains`. Spikes of steps ≥ `deliver_before` are
-    /// not delivered (`u64::MAX`: all are).
-    pub fn new<T: Trains>(net: &'a Network, currents: CurrentInput<'a>, trains: &mut T, simd: Simd, deliver_before: u64) -> Self {
-        let n_pad = net.n.next_multiple_of(izhikevich::LANES);
+impl<'a> Part<'a> {
+    /// The state of a run of `net` before its first step, pulling the first event of every
+    /// external train from `trains`.
+    pub(super) fn new<T: Trains>(net: &'a Network, currents: CurrentInput<'a>, trains: &mut T, deliver_before: u64) -> Self {
         let mut heap = BinaryHeap::with_capacity(net.ext.len() + 1);
         let mut mult = vec![0u32; net.ext.len()];
         for (k, m) in mult.iter_mut().enumerate() {
@@ -66,14 +75,8 @@ impl<'a> Engine<'a> {
             }
         }
         let next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
-        Engine {
+        Part {
             net,
-            simd,
-            v: vec![net.izh.v_init; n_pad],
-            u: vec![net.u_init.value(); n_pad],
-            cur: vec![0.0; n_pad],
-            s_in: vec![0.0; n_pad],
-            spk: vec![0u8; n_pad],
             fired: Vec::with_capacity(net.n),
             spike_ring: EventRing::new(net.max_delay),
             tso: net.tsodyks.clone(),
@@ -82,8 +85,135 @@ impl<'a> Engine<'a> {
             mult,
             next_ext,
             deliver_before,
-            m: 0,
             st: Stats::default(),
+        }
+    }
+
+    /// Counts after `m` steps.
+    pub(super) fn stats(&self, m: u64) -> Stats {
+        Stats {
+            steps: m,
+            current_events: self.net.currents.len() as u64 * m,
+            neuron_updates: self.net.n as u64 * m,
+            ..self.st
+        }
+    }
+
+    /// Counts and the final tsodyks states after `m` steps.
+    pub(super) fn finish(self, m: u64) -> Outcome {
+        Outcome { stats: self.stats(m), tsodyks: self.tso }
+    }
+
+    /// Steps 1–2 of step `m` and the spike input of the neuron update: generator currents into
+    /// `cur`, external train events into the spike ring, the ring's slot m into `s_in` (the
+    /// network's neurons, padding included).
+    #[inline(always)]
+    pub(super) fn inputs<T: Trains>(&mut self, m: u64, trains: &mut T, cur: &mut [f64], s_in: &mut [f64]) -> Result<()> {
+        let Part { net, spike_ring, currents, heap, mult, next_ext, st, .. } = self;
+        let net: &Network = net;
+        // 1. step current generators (§1.3), event-driven: I changes only at amplitude changes
+        if m == currents.next {
+            currents.apply(m, cur);
+        }
+        // 2. external trains (§1.5)
+        if m == *next_ext {
+            while let Some(&Reverse((s, k))) = heap.peek() {
+                if s != m {
+                    break;
+                }
+                heap.pop();
+                let k = k as usize;
+                let x = net.ext[k];
+                spike_ring.add(m + x.delay as u64, x.target as usize, x.w * mult[k] as f64);
+                st.spike_events += 1;
+                if let Some((s2, m2)) = trains.next_event(k) {
+                    if s2 <= m {
+                        return Err(Error::param("external train", s2, "strictly increasing emission steps"));
+                    }
+                    mult[k] = m2;
+                    heap.push(Reverse((s2, k as u32)));
+                }
+            }
+            *next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
+        }
+        spike_ring.drain_into(m, s_in);
+        Ok(())
+    }
+
+    /// After the neuron update of step `m`: a scan of the (rare) spike flags `spk` (this
+    /// network's, padding included: 8 flag bytes as one word, its set bytes found with
+    /// trailing_zeros, ascending, so padding comes last), then step 4, the deliveries.
+    #[inline(always)]
+    pub(super) fn outputs<O: Observer>(&mut self, m: u64, spk: &[u8], obs: &mut O) {
+        let Part { net, fired, spike_ring, tso, deliver_before, st, .. } = self;
+        let net: &Network = net;
+        let n = net.n;
+        let (blocks, _) = spk.as_chunks::<8>();
+        'scan: for (b, flags) in blocks.iter().enumerate() {
+            let mut word = u64::from_le_bytes(*flags);
+            while word != 0 {
+                let i = 8 * b + (word.trailing_zeros() / 8) as usize;
+                if i >= n {
+                    break 'scan;
+                }
+                fired.push(i as u32);
+                word &= word - 1;
+            }
+        }
+        // 4. deliveries (§1.4, §1.6)
+        if !fired.is_empty() {
+            let stamp = m + 1;
+            let deliver = m < *deliver_before;
+            let t = stamp_ms(stamp);
+            for &j in fired.iter() {
+                let j = j as usize;
+                obs.spike(j, stamp);
+                if !deliver {
+                    continue;
+                }
+                for s in net.static_out(j) {
+                    spike_ring.add(m + s.delay as u64, s.target as usize, s.w);
+                }
+                let r = net.tsodyks_range(j);
+                st.spike_events += (net.static_out(j).len() + r.len()) as u64;
+                // Consecutive synapses with the same Δ (bits) and time constants share the
+                // factors (identical inputs of the same pure functions: same bits).
+                let mut memo: Option<(u64, Tsodyks, Factors)> = None;
+                for syn in &mut tso[r] {
+                    let h = t - syn.t_last;
+                    let f = match memo {
+                        Some((hb, ref proto, f)) if hb == h.to_bits() && proto.same_taus(syn) => f,
+                        _ => {
+                            let f = syn.factors(h);
+                            memo = Some((h.to_bits(), *syn, f));
+                            f
+                        }
+                    };
+                    let w = syn.on_spike_with(t, &f);
+                    spike_ring.add(m + syn.delay as u64, syn.target as usize, w);
+                }
+            }
+            st.spikes += fired.len() as u64;
+            fired.clear();
+        }
+    }
+}
+
+impl<'a> Engine<'a> {
+    /// A run of `net` from its initial state with the current inputs `currents`, pulling the
+    /// first event of every external train from `trains`. Spikes of steps ≥ `deliver_before` are
+    /// not delivered (`u64::MAX`: all are).
+    pub fn new<T: Trains>(net: &'a Network, currents: CurrentInput<'a>, trains: &mut T, simd: Simd, deliver_before: u64) -> Self {
+        let n_pad = net.n.next_multiple_of(izhikevich::LANES);
+        Engine {
+            part: Part::new(net, currents, trains, deliver_before),
+            simd,
+            v: vec![net.izh.v_init; n_pad],
+            u: vec![net.u_init.value(); n_pad],
+            cur: vec![0.0; n_pad],
+            s_in: vec![0.0; n_pad],
+            spk: vec![0u8; n_pad],
+            m: 0,
         }
     }
 
@@ -94,23 +224,17 @@ impl<'a> Engine<'a> {
 
     /// The current inputs, to feed changes between two [`Engine::advance`] calls.
     pub fn currents_mut(&mut self) -> &mut CurrentInput<'a> {
-        &mut self.currents
+        &mut self.part.currents
     }
 
     /// Counts so far.
     pub fn stats(&self) -> Stats {
-        let m = self.m;
-        Stats {
-            steps: m,
-            current_events: self.net.currents.len() as u64 * m,
-            neuron_updates: self.net.n as u64 * m,
-            ..self.st
-        }
+        self.part.stats(self.m)
     }
 
     /// Counts and the final tsodyks states.
     pub fn finish(self) -> Outcome {
-        Outcome { stats: self.stats(), tsodyks: self.tso }
+        self.part.finish(self.m)
     }
 
     /// Simulate steps `now() .. until` (nothing if `until ≤ now()`).
@@ -143,7 +267,7 @@ fn advance_avx2<T: Trains, O: Observer>(e: &mut Engine, until: u64, trains: &mut
 
 /// The step loop (see [`super::sim`]); `SCALAR` runs the neuron pass one neuron at a time.
 #[inline(always)]
-pub(super) fn advance_body<T: Trains, O: Observer, const SCALAR: bool>(e: &mut Engine, until: u64, trains: &mut T, obs: &mut O) -> Result<()> {
+fn advance_body<T: Trains, O: Observer, const SCALAR: bool>(e: &mut Engine, until: u64, trains: &mut T, obs: &mut O) -> Result<()> {
     for m in e.m..until {
         step_body::<T, O, SCALAR>(e, m, trains, obs)?;
     }
@@ -151,101 +275,26 @@ pub(super) fn advance_body<T: Trains, O: Observer, const SCALAR: bool>(e: &mut E
     Ok(())
 }
 
-/// Step `m` of one run (steps 1–4 of [`super::sim`]): the one place the step is written, used by
-/// the single loop above and by the lockstep loop of [`super::batch`], so both perform the same
-/// operations in the same order. On an error `e.m` is set to `m`.
+/// Step `m` of one run (steps 1–4 of [`super::sim`]). On an error `e.m` is set to `m`.
 #[inline(always)]
-pub(super) fn step_body<T: Trains, O: Observer, const SCALAR: bool>(e: &mut Engine, m: u64, trains: &mut T, obs: &mut O) -> Result<()> {
-    let Engine { net, v, u, cur, s_in, spk, fired, spike_ring, tso, currents, heap, mult, next_ext, deliver_before, m: now, st, .. } = e;
-    let net: &Network = *net;
-    let n = net.n;
-    let p = net.izh;
-    let deliver_before = *deliver_before;
-    // 1. step current generators (§1.3), event-driven: I changes only at amplitude changes
-    if m == currents.next {
-        currents.apply(m, cur);
+fn step_body<T: Trains, O: Observer, const SCALAR: bool>(e: &mut Engine, m: u64, trains: &mut T, obs: &mut O) -> Result<()> {
+    let Engine { part, v, u, cur, s_in, spk, m: now, .. } = e;
+    if let Err(err) = part.inputs(m, trains, cur, s_in) {
+        *now = m;
+        return Err(err);
     }
-    // 2. external trains (§1.5)
-    if m == *next_ext {
-        while let Some(&Reverse((s, k))) = heap.peek() {
-            if s != m {
-                break;
-            }
-            heap.pop();
-            let k = k as usize;
-            let x = net.ext[k];
-            spike_ring.add(m + x.delay as u64, x.target as usize, x.w * mult[k] as f64);
-            st.spike_events += 1;
-            if let Some((s2, m2)) = trains.next_event(k) {
-                if s2 <= m {
-                    *now = m;
-                    return Err(Error::param("external train", s2, "strictly increasing emission steps"));
-                }
-                mult[k] = m2;
-                heap.push(Reverse((s2, k as u32)));
-            }
-        }
-        *next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
-    }
-    // 3. neurons (§1.2), then a scan of the (rare) spike flags: 8 flag bytes as one word,
-    // its set bytes found with trailing_zeros (ascending, so padding comes last)
-    spike_ring.drain_into(m, s_in);
+    let p = part.net.izh;
+    // 3. neurons (§1.2)
     let any = if SCALAR {
         izhikevich::step_all_scalar(&p, H, v, u, cur, s_in, spk)
     } else {
         izhikevich::step_all(&p, H, v, u, cur, s_in, spk)
     };
     if any {
-        let (blocks, _) = spk.as_chunks::<8>();
-        'scan: for (b, flags) in blocks.iter().enumerate() {
-            let mut word = u64::from_le_bytes(*flags);
-            while word != 0 {
-                let i = 8 * b + (word.trailing_zeros() / 8) as usize;
-                if i >= n {
-                    break 'scan;
-                }
-                fired.push(i as u32);
-                word &= word - 1;
-            }
-        }
-    }
-    // 4. deliveries (§1.4, §1.6)
-    if !fired.is_empty() {
-        let stamp = m + 1;
-        let deliver = m < deliver_before;
-        let t = stamp_ms(stamp);
-        for &j in fired.iter() {
-            let j = j as usize;
-            obs.spike(j, stamp);
-            if !deliver {
-                continue;
-            }
-            for s in net.static_out(j) {
-                spike_ring.add(m + s.delay as u64, s.target as usize, s.w);
-            }
-            let r = net.tsodyks_range(j);
-            st.spike_events += (net.static_out(j).len() + r.len()) as u64;
-            // Consecutive synapses with the same Δ (bits) and time constants share the
-            // factors (identical inputs of the same pure functions: same bits).
-            let mut memo: Option<(u64, Tsodyks, Factors)> = None;
-            for syn in &mut tso[r] {
-                let h = t - syn.t_last;
-                let f = match memo {
-                    Some((hb, ref proto, f)) if hb == h.to_bits() && proto.same_taus(syn) => f,
-                    _ => {
-                        let f = syn.factors(h);
-                        memo = Some((h.to_bits(), *syn, f));
-                        f
-                    }
-                };
-                let w = syn.on_spike_with(t, &f);
-                spike_ring.add(m + syn.delay as u64, syn.target as usize, w);
-            }
-        }
-        st.spikes += fired.len() as u64;
-        fired.clear();
+        part.outputs(m, spk, obs);
     }
     if O::WANTS_STEP {
+        let n = part.net.n;
         obs.step_end(m, &v[..n], &u[..n]);
     }
     Ok(())

@@ -125,6 +125,10 @@ pub const LANES: usize = 8;
 /// so the results are bit-identical to [`step`] at any width.
 #[inline(always)]
 pub fn step_all(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
+    // A local copy: read through the reference, the reset values c and d (used only where a
+    // neuron fires) were compiled to masked gathers; from a copy they are broadcast registers.
+    let p = *p;
+    let p = &p;
     let mut any = false;
     for ((((v, u), &i), s), f) in v.iter_mut().zip(u.iter_mut()).zip(i).zip(s.iter_mut()).zip(fired.iter_mut()) {
         let spike = step(p, h, v, u, i, *s);

@@ -18,7 +18,7 @@
 //! | [`connect`] | connection rules: fixed in/out-degree, one-to-one, all-to-all | §1.8 |
 //! | [`network`] | the built network: CSR outgoing synapse lists, devices | §1.10 |
 //! | [`engine`] | the run state and the step loop, advanced in pieces for streaming; compiled per SIMD level | §1.10 |
-//! | [`batch`] | K independent runs advanced in one lockstep loop, each bit-identical to its own run | §1.10 |
+//! | [`batch`] | K independent runs in one loop, neuron state as one structure of arrays, each run bit-identical to its own | §1.10 |
 //! | [`sim`] | whole runs and the [`sim::Observer`] hook (recording costs nothing when off) | §1.9, §1.10 |
 //! | [`liquid_state`] | window-sum and last-spike (eq. 5) readout states | §1.9 |
 //!

@@ -148,11 +148,19 @@ pub fn simulate_on<T: Trains, O: Observer>(
 }
 
 /// The engine of a whole run of `n_steps` (generators checked; spikes of the last slice not
-/// delivered), before its first step: shared by [`simulate_on`] and [`super::batch`].
+/// delivered), before its first step.
 pub(super) fn start<'a, T: Trains>(simd: Simd, net: &'a Network, n_steps: u64, gens: &'a [StepCurrent], trains: &mut T) -> Result<Engine<'a>> {
+    let (currents, last_slice) = whole_run(net, n_steps, gens)?;
+    Ok(Engine::new(net, currents, trains, simd, last_slice))
+}
+
+/// What a whole run of `n_steps` starts from: the current inputs of `gens` (checked: one per
+/// generator) and the first step of the last slice, whose spikes are not delivered. Shared by
+/// [`start`] and [`super::batch`], so both set a run up identically.
+pub(super) fn whole_run<'a>(net: &'a Network, n_steps: u64, gens: &'a [StepCurrent]) -> Result<(CurrentInput<'a>, u64)> {
     if gens.len() != net.n_gens {
         return Err(Error::param("generators", gens.len(), &format!("{} step current generators", net.n_gens)));
     }
     let last_slice = ((n_steps.max(1) - 1) / net.min_delay) * net.min_delay;
-    Ok(Engine::new(net, CurrentInput::new(&net.currents, gens), trains, simd, last_slice))
+    Ok((CurrentInput::new(&net.currents, gens), last_slice))
 }
