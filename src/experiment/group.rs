@@ -31,10 +31,14 @@ use super::trial::{finish_trial, trial_inputs, TrialSpec};
 use crate::readout::Ridge;
 
 /// Distinct runs of one kind per pass, unless `RESBENCH_BATCH` (an integer 1–64) says otherwise.
-/// Measured on the paper LSM with `cargo bench --bench lsm_batch`: on the shared 2-core machine
-/// the lockstep pass was slower than one network at a time (K = 4: 0.65×, K = 16: 0.49×), so
-/// the harness runs one network per pass by default; set `RESBENCH_BATCH` where the bench shows
-/// a gain. The results are the same bits either way.
+/// Measured on the paper LSM (`cargo bench --bench lsm_batch`, and CPU time of the same work) on
+/// the shared 2-core machine: the structure-of-arrays batch makes the neuron update
+/// throughput-bound, but a step of the paper network is dominated by its events (spike ring,
+/// deliveries, tsodyks exponentials, trains), which stay per network, and K networks' event state
+/// no longer fits the first-level cache: K = 4 ran at 0.90× and K = 16 at 0.54× of one network
+/// at a time. So the harness runs one network per pass by default; set `RESBENCH_BATCH` where
+/// the bench shows a gain. The results are the same bits either way (`tests/batch.rs`;
+/// `results.csv` of `configs/quick.toml` compared byte for byte with 1 and 16).
 pub const BATCH: usize = 1;
 
 /// [`BATCH`] or the value of `RESBENCH_BATCH` (read once).

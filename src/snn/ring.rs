@@ -49,34 +49,74 @@ impl Ring {
 /// order the dense ring slot would have received them, so the sums are bit-identical to
 /// [`Ring`]'s, while memory and per-step work scale with the events in flight instead of
 /// neurons × slots (a 10,000-neuron liquid with 200 ms delays needs 164 MB of dense ring).
-/// Lists keep their capacity, so after the first few slot cycles the loop allocates nothing.
+///
+/// Storage: the first [`INLINE`] events of every slot sit in flat slot-major arrays (targets,
+/// weights), so that the slots read in consecutive steps are consecutive in memory (no pointer
+/// to follow per step, a stream the hardware prefetcher sees; this matters when many networks
+/// step in one loop, [`super::batch`]); later events of a slot go to its spill list, read after
+/// the inline ones, so the arrival order is kept. Spill lists keep their capacity, so after the
+/// first few slot cycles the loop allocates nothing.
 #[derive(Debug, Clone)]
 pub struct EventRing {
-    slots: Vec<Vec<(u32, f64)>>,
+    targets: Vec<u32>,
+    weights: Vec<f64>,
+    /// Events in each slot (inline and spilled).
+    len: Vec<u32>,
+    spill: Vec<Vec<(u32, f64)>>,
     mask: u64,
 }
+
+/// Events per slot stored inline (more go to the slot's spill list).
+pub const INLINE: usize = 8;
 
 impl EventRing {
     /// A ring that holds events up to `max_delay` steps ahead.
     pub fn new(max_delay: u64) -> Self {
         let slots = (max_delay as usize + 1).next_power_of_two();
-        EventRing { slots: vec![Vec::new(); slots], mask: slots as u64 - 1 }
+        EventRing {
+            targets: vec![0; slots * INLINE],
+            weights: vec![0.0; slots * INLINE],
+            len: vec![0; slots],
+            spill: vec![Vec::new(); slots],
+            mask: slots as u64 - 1,
+        }
     }
 
     /// Add `w` for `target` into the slot of `step`.
     #[inline(always)]
     pub fn add(&mut self, step: u64, target: usize, w: f64) {
-        self.slots[(step & self.mask) as usize].push((target as u32, w));
+        let s = (step & self.mask) as usize;
+        let n = self.len[s] as usize;
+        if n < INLINE {
+            self.targets[s * INLINE + n] = target as u32;
+            self.weights[s * INLINE + n] = w;
+        } else {
+            self.spill[s].push((target as u32, w));
+        }
+        self.len[s] = n as u32 + 1;
     }
 
     /// Add the events of `step`'s slot into `input` (indexed by target) and clear the slot.
     #[inline(always)]
     pub fn drain_into(&mut self, step: u64, input: &mut [f64]) {
-        let slot = &mut self.slots[(step & self.mask) as usize];
-        for &(t, w) in slot.iter() {
+        let s = (step & self.mask) as usize;
+        let n = self.len[s] as usize;
+        if n == 0 {
+            return;
+        }
+        let inline = n.min(INLINE);
+        let (t, w) = (&self.targets[s * INLINE..s * INLINE + inline], &self.weights[s * INLINE..s * INLINE + inline]);
+        for (&t, &w) in t.iter().zip(w) {
             input[t as usize] += w;
         }
-        slot.clear();
+        if n > INLINE {
+            let spill = &mut self.spill[s];
+            for &(t, w) in spill.iter() {
+                input[t as usize] += w;
+            }
+            spill.clear();
+        }
+        self.len[s] = 0;
     }
 }
 
@@ -101,6 +141,34 @@ mod tests {
         let mut again = vec![0.0; 3];
         sparse.drain_into(5, &mut again);
         assert_eq!(again, vec![0.0; 3], "drained slots are empty");
+    }
+
+    /// A slot with more events than it stores inline sums them in arrival order across the
+    /// inline part and the spill list, as the dense ring does, cycle after cycle.
+    #[test]
+    fn event_ring_keeps_arrival_order_past_the_inline_events() {
+        let mut dense = Ring::new(4, 3);
+        let mut sparse = EventRing::new(3);
+        for cycle in 0..3u64 {
+            // 1.0 first, then 2·INLINE tiny weights: added to 1.0 one at a time each vanishes;
+            // summed among themselves first they would not
+            let step = 4 * cycle + 2;
+            let events: Vec<(usize, f64)> = std::iter::once((1, 1.0)).chain((0..2 * INLINE).map(|k| (1 + k % 2 * 2, 1.1e-16))).collect();
+            for &(t, w) in &events {
+                dense.add(step, t, w);
+                sparse.add(step, t, w);
+            }
+            let mut input = vec![0.0; 4];
+            sparse.drain_into(step, &mut input);
+            let row = dense.row_mut(step);
+            assert_eq!(input.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), row.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), "cycle {cycle}");
+            assert_eq!(input[1], 1.0);
+            assert!(input[3] > 0.0, "the spilled events arrive");
+            row.fill(0.0);
+            let mut again = vec![0.0; 4];
+            sparse.drain_into(step, &mut again);
+            assert_eq!(again, vec![0.0; 4], "drained slots are empty, spill included");
+        }
     }
 
     #[test]
