@@ -58,3 +58,38 @@ fn a_bad_cell_is_named() {
     std::fs::remove_dir_all(&dir).ok();
     assert!(e.contains("neurons.csv") && e.contains("type"), "{e}");
 }
+
+/// The Poisson-input run (tests/fixtures/nest-lif-poisson-n200): NEST fed resbench's input
+/// spike times through `spike_generator`s and static synapses; every liquid spike, V_m bit for
+/// bit and the final tsodyks states must be reproduced.
+#[test]
+fn nest_lif_poisson_reference_run_is_reproduced_exactly() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/nest-lif-poisson-n200");
+    assert!(is_lif_dir(&dir));
+    let case = LifCase::load(&dir).expect("fixture loads");
+    assert!(case.net.spike_input);
+    assert_eq!(case.inputs.nrows(), 200);
+    assert_eq!(case.spikes.len(), 2_781, "input spikes in input_spikes.csv");
+    let rep = case.check().expect("replay runs");
+    println!("{rep}");
+    assert_eq!(rep.spikes_expected, 80_466);
+    assert_eq!(rep.spikes_got, rep.spikes_expected, "spike count");
+    assert_eq!(rep.spikes_matched, rep.spikes_expected, "every (index, step) identical");
+    assert_eq!(rep.vm_matched, 135 * 100, "V_m bit-equal");
+    assert_eq!(rep.synapses_matched, 648, "final tsodyks u, x, y equal");
+    assert!(rep.all_match());
+}
+
+/// The fixture's input spikes are the model's: the same seed and parameters draw exactly the
+/// spike steps of input_spikes.csv, through the same synapses.
+#[test]
+fn the_poisson_fixture_is_the_models_draw() {
+    use resbench::reservoir::lif::{Lif, LifInput, LifParams};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/nest-lif-poisson-n200");
+    let case = LifCase::load(&dir).unwrap();
+    let m = Lif::new(LifParams { input: LifInput::Poisson, rate_max_hz: 50.0, ..LifParams::default() }, 1).unwrap();
+    assert_eq!(m.network().currents, case.net.currents);
+    assert!(m.network().currents.iter().all(|c| c.w == if m.network().inh[c.target as usize] { 9000.0 } else { 18000.0 }));
+    let ours = m.input_spikes(case.inputs.view());
+    assert_eq!(ours.pending, case.spikes.pending);
+}

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Run a `lif` network directory (written by `resbench export-lif`: meta.json, neurons.csv,
 connections.csv, currents.csv, input.csv) in NEST 3.10 — iaf_psc_exp neurons, tsodyks_synapse
-connections, step_current_generator inputs — and write NEST's outputs beside it: spikes.csv,
+connections, step_current_generator inputs, or with meta.input = "poisson" one spike_generator per
+channel (grid-exact times from input_spikes.csv) into static synapses — and write NEST's outputs beside it: spikes.csv,
 vm.csv (V_m of every neuron for the first meta.vm_ms), states.csv (filtered spike trains at
 each readout), connections_final.csv (tsodyks u, x, y after the run) and nest_timing.json.
 `resbench replay DIR` then checks that resbench reproduces NEST spike for spike.
@@ -52,13 +53,23 @@ def main():
     common = {k: float(nrn[k]) for k in ("E_L", "tau_m", "C_m", "tau_syn_ex", "tau_syn_in", "V_th", "V_reset", "I_e")}
     pop = nest.Create("iaf_psc_exp", len(neurons), params=common)
     pop.set([{"V_m": float(r["V_m"]), "t_ref": float(r["t_ref_ms"])} for r in neurons])
-    gens = nest.Create("step_current_generator", n_in)
-    times = [round((on + iv * k) * h, 10) for k in range(n_pat)]
-    for c in range(n_in):
-        gens[c].set({"amplitude_times": times, "amplitude_values": [float(v) for v in X[:, c]]})
+    poisson = meta.get("input", "current") == "poisson"
+    if poisson:
+        # one spike_generator per channel; a stamp s is the grid time s·h (emitted in step s − 1)
+        stamps = [[] for _ in range(n_in)]
+        for r in rows(os.path.join(d, "input_spikes.csv")):
+            stamps[int(r["gen"])].append(int(r["stamp"]))
+        gens = nest.Create("spike_generator", n_in)
+        for c in range(n_in):
+            gens[c].set({"spike_times": [round(s * h, 10) for s in stamps[c]]})
+    else:
+        gens = nest.Create("step_current_generator", n_in)
+        times = [round((on + iv * k) * h, 10) for k in range(n_pat)]
+        for c in range(n_in):
+            gens[c].set({"amplitude_times": times, "amplitude_values": [float(v) for v in X[:, c]]})
     ids = np.array(pop.tolist())
     gids = np.array(gens.tolist())
-    # currents: generator -> neuron, in file order
+    # currents (or spike-generator synapses): generator -> neuron, in file order
     if currents:
         nest.Connect(gids[[int(r["gen"]) for r in currents]], ids[[int(r["target"]) for r in currents]], "one_to_one",
                      syn_spec={"synapse_model": "static_synapse",
@@ -136,6 +147,7 @@ def main():
         "synapses": len(conns),
         "spikes": len(spikes),
         "multimeter": mm is not None,
+        "input": "poisson" if poisson else "current",
         "max_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
     }
     json.dump(timing, open(os.path.join(d, "nest_timing.json"), "w"), indent=1)

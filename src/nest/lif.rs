@@ -9,6 +9,9 @@
 //!   parameter set), `neurons.csv` (index, type E/I, V_m(0), t_ref_ms), `connections.csv`
 //!   (pre, post, weight pA, delay_ms, U, u, x, y, tau_psc, tau_fac, tau_rec; CSR order =
 //!   creation order), `currents.csv` (gen, target, weight, delay_ms), `input.csv` (n × 12 pA);
+//!   with Poisson input (meta `"input": "poisson"`) also `input_spikes.csv` (gen, stamp: the
+//!   spike times stamp·h of each channel's `spike_generator`), and `currents.csv` then lists the
+//!   generators' static synapses (weight pA per spike);
 //! * written by NEST: `spikes.csv` (index, step = stamp), `vm.csv` (index, step m, V_m after
 //!   step m, for the first `vm_ms`), `states.csv` (filtered state, n × N, 17 digits; optional,
 //!   left out of the committed fixture since it follows from the spikes),
@@ -28,6 +31,7 @@ use crate::error::{Error, Result};
 use crate::reservoir::lif::build::LifNet;
 use crate::reservoir::lif::engine::Engine;
 use crate::reservoir::lif::neuron::{Consts, Propagators};
+use crate::reservoir::lif::spikes::SpikeInput;
 use crate::reservoir::lif::{generators, Lif, LifParams};
 use crate::reservoir::check_inputs;
 use crate::snn::current_input::CurrentInput;
@@ -79,8 +83,19 @@ pub fn export(lif: &Lif, inputs: ArrayView2<f64>, dir: &Path) -> Result<(u64, us
         let _ = writeln!(inp, "{}", cells.join(","));
     }
     atomic_file::write(&dir.join("input.csv"), inp.as_bytes())?;
+    if net.spike_input {
+        let sp = lif.input_spikes(inputs);
+        let mut t = String::from("gen,stamp\n");
+        for (g, q) in sp.pending.iter().enumerate() {
+            for &m in q {
+                let _ = writeln!(t, "{g},{}", m + 1);
+            }
+        }
+        atomic_file::write(&dir.join("input_spikes.csv"), t.as_bytes())?;
+    }
     let meta = serde_json::json!({
         "kind": "lif",
+        "input": if net.spike_input { "poisson" } else { "current" },
         "exported_by": format!("resbench {} export-lif", env!("CARGO_PKG_VERSION")),
         "seed": lif.seed(),
         "resolution": H,
@@ -146,6 +161,8 @@ pub struct LifCase {
     pub net: LifNet,
     /// Inputs (n × channels).
     pub inputs: Array2<f64>,
+    /// Input spikes (Poisson input; empty otherwise).
+    pub spikes: SpikeInput,
     /// Steps to simulate.
     pub n_steps: u64,
     onset: u64,
@@ -232,11 +249,38 @@ impl LifCase {
         let delays = syn.iter().map(|s| s.delay as u64).chain(currents.iter().map(|c| c.delay as u64));
         let (min_delay, max_delay) = delays.fold((u64::MAX, 1u64), |(lo, hi), d| (lo.min(d), hi.max(d)));
         let pos = (0..n).map(|i| crate::reservoir::lif::build::position(&params, i)).collect();
-        let net = LifNet { n, inh, pos, prop, consts, v_init, off, syn, currents, n_in, min_delay: min_delay.min(max_delay), max_delay };
+        let spike_input = match meta["input"].as_str() {
+            None | Some("current") => false,
+            Some("poisson") => true,
+            Some(o) => return Err(Error::data(&mp, format!("`input` is `{o}`, expected `current` or `poisson`"))),
+        };
+        let mut spikes = SpikeInput::none();
+        if spike_input {
+            let sp = dir.join("input_spikes.csv");
+            let (h, rows) = table(&sp)?;
+            let mut by_gen: Vec<Vec<u64>> = vec![Vec::new(); n_in];
+            for (r, c) in &rows {
+                let g: usize = get(&sp, &h, *r, c, "gen")?;
+                let s: u64 = get(&sp, &h, *r, c, "stamp")?;
+                let q = by_gen.get_mut(g).ok_or_else(|| cell(&sp, *r, "gen", format!("{g}, expected an input channel < {n_in}")))?;
+                if s == 0 || q.last().is_some_and(|&l| s <= l + 1) {
+                    return Err(cell(&sp, *r, "stamp", format!("{s}: stamps of one generator are ≥ 1 and strictly increasing")));
+                }
+                q.push(s - 1);
+            }
+            spikes = SpikeInput::new(&currents, n_in, 0);
+            for (g, q) in by_gen.iter().enumerate() {
+                for &m in q {
+                    spikes.push(g, m);
+                }
+            }
+        }
+        let net = LifNet { n, inh, pos, prop, consts, v_init, off, syn, currents, spike_input, n_in, min_delay: min_delay.min(max_delay), max_delay };
         Ok(LifCase {
             dir: dir.to_path_buf(),
             net,
             inputs,
+            spikes,
             n_steps: num("n_steps")? as u64,
             onset: num("onset_step")? as u64,
             interval: num("interval_steps")? as u64,
@@ -249,10 +293,16 @@ impl LifCase {
 
     /// Run and compare with NEST's outputs in the directory.
     pub fn check(&self) -> Result<LifReport> {
-        let gens = generators(self.inputs.view(), self.net.n_in, self.onset, self.interval)?;
         let md = self.net.min_delay.max(1);
         let last_slice = ((self.n_steps.max(1) - 1) / md) * md;
-        let mut engine = Engine::new(&self.net, CurrentInput::new(&self.net.currents, &gens), last_slice);
+        let gens;
+        let currents = if self.net.spike_input {
+            CurrentInput::new(&[], &[])
+        } else {
+            gens = generators(self.inputs.view(), self.net.n_in, self.onset, self.interval)?;
+            CurrentInput::new(&self.net.currents, &gens)
+        };
+        let mut engine = Engine::new(&self.net, currents, last_slice).with_spikes(self.spikes.clone());
         let all: Vec<usize> = (0..self.net.n).collect();
         let n_pat = self.inputs.nrows();
         let state = LiquidState::new(&all, self.net.n, self.first, self.interval, n_pat, self.window, self.tau);

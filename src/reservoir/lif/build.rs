@@ -12,7 +12,9 @@
 //! 1); it is NEST's `tsodyks_synapse` with w = A (pA), τ_psc = the presynaptic class's PSC decay,
 //! τ_rec = 1000·D, τ_fac = 1000·F (ms), u0 = 0, x0 = 1 (the first spike releases U).
 //! Analog input: channel c reaches each neuron with probability `input_prob`, as a current of
-//! w × amplitude (w = input_w_exc or input_w_inh) after `input_delay_ms`.
+//! w × amplitude (w = input_w_exc or input_w_inh) after `input_delay_ms`. Poisson input
+//! (`input = "poisson"`): the same subsets, drawn the same way, carry static synapses from the
+//! channel's spike generator of w = 1000·`poisson_a_exc` or 1000·`poisson_a_inh` pA.
 //!
 //! Draw order from `seed::rng(seed, Weights)`: the inhibitory subset (partial Fisher–Yates), the
 //! initial V_m of every neuron, then pairs (a, b) in row-major order (one uniform for the
@@ -23,7 +25,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Gamma, StandardNormal};
 
 use super::neuron::{Consts, Propagators};
-use super::params::LifParams;
+use super::params::{LifInput, LifParams};
 use crate::error::{Error, Result};
 use crate::seed::{self, Purpose};
 use crate::snn::network::CurrentConn;
@@ -49,8 +51,11 @@ pub struct LifNet {
     pub off: Vec<u32>,
     /// Synapses in their initial state, by presynaptic neuron, targets ascending.
     pub syn: Vec<Tsodyks>,
-    /// Input current connections (generator = channel).
+    /// Input connections (generator = channel): current connections (w × amplitude, pA), or
+    /// with `spike_input` the static synapses of the spike generators (w pA per spike).
     pub currents: Vec<CurrentConn>,
+    /// The input is Poisson spike trains (`input = "poisson"`), not currents.
+    pub spike_input: bool,
     /// Input channels.
     pub n_in: usize,
     /// Smallest and largest delay (steps).
@@ -159,18 +164,24 @@ pub fn build(p: &LifParams, n_in: usize, seed: u64) -> Result<LifNet> {
         off.push(syn.len() as u32);
     }
     let in_delay = delay_steps(p.input_delay_ms).max(1) as u32;
+    let spike_input = p.input == LifInput::Poisson;
     let mut currents = Vec::new();
     for c in 0..n_in {
         for (i, &is_inh) in inh.iter().enumerate() {
             if r.random::<f64>() < p.input_prob {
-                let w = if is_inh { p.input_w_inh } else { p.input_w_exc };
+                let w = match (spike_input, is_inh) {
+                    (false, false) => p.input_w_exc,
+                    (false, true) => p.input_w_inh,
+                    (true, false) => 1000.0 * p.poisson_a_exc,
+                    (true, true) => 1000.0 * p.poisson_a_inh,
+                };
                 currents.push(CurrentConn { gen: c as u32, target: i as u32, delay: in_delay, w });
             }
         }
     }
     let delays = syn.iter().map(|s| s.delay as u64).chain(currents.iter().map(|c| c.delay as u64));
     let (min_delay, max_delay) = delays.fold((u64::MAX, 1u64), |(lo, hi), d| (lo.min(d), hi.max(d)));
-    Ok(LifNet { n, inh, pos, prop, consts, v_init, off, syn, currents, n_in, min_delay: min_delay.min(max_delay), max_delay })
+    Ok(LifNet { n, inh, pos, prop, consts, v_init, off, syn, currents, spike_input, n_in, min_delay: min_delay.min(max_delay), max_delay })
 }
 
 #[cfg(test)]

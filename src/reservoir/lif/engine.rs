@@ -1,16 +1,22 @@
 //! The run state of the liquid and its step loop, NEST's order per step m (docs/nest-semantics.md
-//! §3.2): the input currents that change in step m are recomputed ([`CurrentInput`]); every neuron
-//! takes the [`super::neuron`] step with spike slot m (excitatory and inhibitory channels, split
-//! by the sign of the weight as `iaf_psc_exp::handle` does) and the current stored in step m − 1;
-//! each neuron that fired (stamp m + 1), in index order, runs its `tsodyks_synapse`s in CSR order
-//! (update at the stamp time, w·Δy into slot m + d of the target). Spikes of steps ≥
-//! `deliver_before` are not delivered (NEST's last slice never reaches its synapses).
+//! §3.2): the input spikes of step m ([`SpikeInput`], Poisson input) go into slot m + d of their
+//! targets, generator by generator; the input currents that change in step m are recomputed
+//! ([`CurrentInput`]); every neuron takes the [`super::neuron`] step with spike slot m
+//! (excitatory and inhibitory channels, split by the sign of the weight as
+//! `iaf_psc_exp::handle` does) and the current stored in step m − 1. The liquid's own spikes
+//! (stamp m + 1) are delivered as NEST delivers them, at the end of their `min_delay` slice
+//! (steps [s·md, (s+1)·md)): in step order, each step's neurons in index order, each runs its
+//! `tsodyks_synapse`s in CSR order (update at the stamp time, w·Δy into slot m + d of the
+//! target). A slot can thus receive input spikes of a slice before the liquid's spikes of the
+//! same slice, in NEST's order. Spikes of steps ≥ `deliver_before` are not delivered (NEST's
+//! last slice never reaches its synapses).
 //!
 //! The run can be advanced in pieces ([`Engine::advance`]); every buffer is allocated in
 //! [`Engine::new`], the loop allocates nothing.
 
 use super::build::LifNet;
 use super::neuron::step_fields;
+use super::spikes::SpikeInput;
 use crate::snn::current_input::CurrentInput;
 use crate::snn::ring::Ring;
 use crate::snn::sim::Observer;
@@ -30,7 +36,11 @@ pub struct Engine<'a> {
     ring_in: Ring,
     tso: Vec<Tsodyks>,
     currents: CurrentInput<'a>,
+    input_spikes: SpikeInput,
     fired: Vec<u32>,
+    /// Spikes of the present slice, (neuron, step), delivered at its end.
+    slice: Vec<(u32, u64)>,
+    md: u64,
     deliver_before: u64,
     m: u64,
     /// Spikes emitted so far.
@@ -55,7 +65,10 @@ impl<'a> Engine<'a> {
             ring_in: Ring::new(n, net.max_delay),
             tso: net.syn.clone(),
             currents,
+            input_spikes: SpikeInput::none(),
             fired: Vec::with_capacity(n),
+            slice: Vec::with_capacity(n * net.min_delay.max(1) as usize),
+            md: net.min_delay.max(1),
             deliver_before,
             m: 0,
             spikes: 0,
@@ -71,6 +84,17 @@ impl<'a> Engine<'a> {
     /// The current inputs, to feed changes between two [`Engine::advance`] calls.
     pub fn currents_mut(&mut self) -> &mut CurrentInput<'a> {
         &mut self.currents
+    }
+
+    /// With the input spikes `s` (the Poisson input; connections = the net's input connections).
+    pub fn with_spikes(mut self, s: SpikeInput) -> Self {
+        self.input_spikes = s;
+        self
+    }
+
+    /// The input spikes, to queue more between two [`Engine::advance`] calls.
+    pub fn spikes_mut(&mut self) -> &mut SpikeInput {
+        &mut self.input_spikes
     }
 
     /// Membrane potentials V_m − E_L now.
@@ -89,6 +113,20 @@ impl<'a> Engine<'a> {
         let net = self.net;
         let p = net.prop;
         for m in self.m..until {
+            if m == self.input_spikes.next {
+                let n_gen = self.input_spikes.pending.len();
+                for g in 0..n_gen {
+                    if self.input_spikes.take(g, m) {
+                        for &k in self.input_spikes.conns_of(g) {
+                            let c = &net.currents[k as usize];
+                            let ring = if c.w > 0.0 { &mut self.ring_ex } else { &mut self.ring_in };
+                            ring.add(m + c.delay as u64, c.target as usize, c.w);
+                        }
+                        self.events += self.input_spikes.conns_of(g).len() as u64;
+                    }
+                }
+                self.input_spikes.refresh();
+            }
             if m == self.currents.next {
                 self.currents.apply(m, &mut self.cur);
             }
@@ -106,24 +144,28 @@ impl<'a> Engine<'a> {
             }
             if !self.fired.is_empty() {
                 let stamp = m + 1;
-                let t = stamp_ms(stamp);
                 let deliver = m < self.deliver_before;
                 for &j in &self.fired {
-                    let j = j as usize;
-                    obs.spike(j, stamp);
-                    if !deliver {
-                        continue;
-                    }
-                    let range = net.out(j);
-                    self.events += range.len() as u64;
-                    for syn in &mut self.tso[range] {
-                        let w = syn.on_spike(t);
-                        let ring = if w > 0.0 { &mut self.ring_ex } else { &mut self.ring_in };
-                        ring.add(m + syn.delay as u64, syn.target as usize, w);
+                    obs.spike(j as usize, stamp);
+                    if deliver {
+                        self.slice.push((j, m));
                     }
                 }
                 self.spikes += self.fired.len() as u64;
                 self.fired.clear();
+            }
+            if (m + 1) % self.md == 0 && !self.slice.is_empty() {
+                for &(j, sm) in &self.slice {
+                    let t = stamp_ms(sm + 1);
+                    let range = net.out(j as usize);
+                    self.events += range.len() as u64;
+                    for syn in &mut self.tso[range] {
+                        let w = syn.on_spike(t);
+                        let ring = if w > 0.0 { &mut self.ring_ex } else { &mut self.ring_in };
+                        ring.add(sm + syn.delay as u64, syn.target as usize, w);
+                    }
+                }
+                self.slice.clear();
             }
             if O::WANTS_STEP {
                 obs.step_end(m, &self.y, &self.y);

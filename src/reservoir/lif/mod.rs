@@ -11,7 +11,9 @@
 //! * **Input**: the 12 encoded torques (the spiking models' [0, 50] pA encoding) as step
 //!   currents: sample k holds generator c at X[k, c] from o_k = t0 + k·interval to o_{k+1};
 //!   channel c reaches a random subset of neurons (probability `input_prob`) with weight
-//!   `input_w_exc`/`input_w_inh` and delay `input_delay_ms`.
+//!   `input_w_exc`/`input_w_inh` and delay `input_delay_ms`. With `input = "poisson"` channel c
+//!   is instead a spike train on the 0.1 ms grid whose rate follows X[k, c] ([`spikes`]), into
+//!   the same subset through static synapses of `poisson_a_exc`/`poisson_a_inh` nA.
 //! * **State**: per neuron, at the readout r_k = o_{k+1} + `readout_delay_ms` (stamp), the
 //!   filtered spike train Σ_{r−W < s < r} exp(−(r − s)/τ), τ = 30 ms (the paper's readout),
 //!   or, with `state = "vm"`, V_m (mV) at r_k. Every neuron is read (135 features; the
@@ -19,8 +21,8 @@
 //! * **Counts**: `neurons()` = N; `fixed_params()` = 8 per synapse (w, delay, U, τ_psc, τ_fac,
 //!   τ_rec, u0, x0) + 2 per input connection + 2 per neuron (V_m(0), refractory);
 //!   `Ops.synaptic_events` = synapse deliveries, `Ops.neuron_updates` = N × steps.
-//! * **Seeds**: network and V_m(0) from `seed::rng(seed, Weights)`; no noise, so a run is a
-//!   deterministic function of inputs and seed. The step loop allocates nothing.
+//! * **Seeds**: network and V_m(0) from `seed::rng(seed, Weights)`; the Poisson input's spike
+//!   steps from `seed::rng(seed, Noise)`; a run is a deterministic function of inputs and seed. The step loop allocates nothing.
 //! * **Streaming** (file `stream.rs`): the engine advanced from one readout to the next.
 
 pub mod build;
@@ -28,18 +30,21 @@ pub mod engine;
 pub mod neuron;
 pub mod params;
 pub mod search;
+mod shares;
+pub mod spikes;
 mod stream;
 
 use std::ops::Range;
 
 use ndarray::{Array2, ArrayView2};
 
-pub use params::{LifParams, LifState};
+pub use params::{LifInput, LifParams, LifState};
 
 use super::{check_inputs, params as pmap, ModelSpec, Ops, ParamMap, Reservoir, Run, SpikeTrace, Stepper};
 use crate::data::channels::N_TORQUES;
 use crate::data::encoding::Encoding;
 use crate::error::{Error, Result};
+use crate::seed::{self, Purpose};
 use crate::snn::current_input::CurrentInput;
 use crate::snn::liquid_state::LiquidState;
 use crate::snn::sim::{Observer, SpikeRecorder};
@@ -47,6 +52,7 @@ use crate::snn::step_current::StepCurrent;
 use crate::snn::time::{ms_to_steps, stamp_ms};
 use build::LifNet;
 use engine::Engine;
+use spikes::SpikeInput;
 
 /// The built liquid (immutable).
 #[derive(Debug, Clone)]
@@ -163,6 +169,31 @@ impl Lif {
         last.div_ceil(md) * md
     }
 
+    /// Emission steps [from, to) of sample k's input spikes: [o_k + δ_r, o_{k+1} + δ_r), from
+    /// the readout of sample k − 1 to that of sample k.
+    pub fn spike_span(&self, k: usize) -> (u64, u64) {
+        let (_, iv, first) = self.grid();
+        let a = first - iv + iv * k as u64;
+        (a, a + iv)
+    }
+
+    /// The Poisson input's spikes for `inputs` (none with current input), drawn from
+    /// `seed::rng(seed, Noise)` sample by sample ([`spikes::draw_sample`]).
+    pub fn input_spikes(&self, inputs: ArrayView2<f64>) -> SpikeInput {
+        if !self.net.spike_input {
+            return SpikeInput::none();
+        }
+        let mut s = SpikeInput::new(&self.net.currents, self.net.n_in, 0);
+        let mut r = seed::rng(self.seed, Purpose::Noise);
+        let mut row = vec![0.0; self.net.n_in];
+        for (k, x) in inputs.rows().into_iter().enumerate() {
+            row.iter_mut().zip(x.iter()).for_each(|(a, b)| *a = *b);
+            let (from, to) = self.spike_span(k);
+            spikes::draw_sample(&self.params, &mut r, &row, from, to, &mut s);
+        }
+        s
+    }
+
     fn check(&self, inputs: ArrayView2<f64>) -> Result<()> {
         check_inputs(self, inputs)?;
         if let Some(v) = inputs.iter().find(|v| !v.is_finite()) {
@@ -178,11 +209,17 @@ impl Lif {
         let p = &self.params;
         let n = inputs.nrows();
         let (on, iv, first) = self.grid();
-        let gens = generators(inputs, self.net.n_in, on, iv)?;
         let n_steps = self.steps_for(n);
         let md = self.net.min_delay.max(1);
         let last_slice = ((n_steps.max(1) - 1) / md) * md;
-        let mut engine = Engine::new(&self.net, CurrentInput::new(&self.net.currents, &gens), last_slice);
+        let gens;
+        let currents = if self.net.spike_input {
+            CurrentInput::new(&[], &[])
+        } else {
+            gens = generators(inputs, self.net.n_in, on, iv)?;
+            CurrentInput::new(&self.net.currents, &gens)
+        };
+        let mut engine = Engine::new(&self.net, currents, last_slice).with_spikes(self.input_spikes(inputs));
         let readout = &self.readout;
         let states = match p.state {
             LifState::Filtered => {
@@ -276,6 +313,9 @@ impl Reservoir for Lif {
             .collect();
         let n_exc = self.net.n - self.params.n_inh();
         Ok(Some(SpikeTrace::new(spikes_ms, n_exc, readout_ms, p.state_tau_ms, p.state_window_ms)))
+    }
+    fn input_shares(&self, inputs: ArrayView2<f64>) -> Result<Option<crate::reservoir::InputShares>> {
+        self.input_shares_of(inputs).map(Some)
     }
     fn start(&self) -> Result<Box<dyn Stepper + '_>> {
         Ok(Box::new(stream::LifStepper::new(self)?))

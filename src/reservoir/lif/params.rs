@@ -7,6 +7,10 @@
 use crate::error::{Error, Result};
 use crate::validate;
 
+/// The top of the spiking models' current encoding ([0, 50] pA), where the Poisson rate
+/// reaches `rate_max_hz`.
+pub const ENCODED_TOP_PA: f64 = 50.0;
+
 /// What the state handed to the readout is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -17,6 +21,20 @@ pub enum LifState {
     Filtered,
     /// Each neuron's membrane potential V_m (mV) at the readout.
     Vm,
+}
+
+/// How the encoded torques enter the liquid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LifInput {
+    /// Injected currents: channel c holds w × X[k, c] (pA) during sample k (the paper's analog
+    /// input).
+    #[default]
+    Current,
+    /// Poisson spike trains, one per channel, whose rate follows the encoded torque (the
+    /// paper's spike-train input), into static synapses of amplitude `poisson_a_exc` /
+    /// `poisson_a_inh` (nA).
+    Poisson,
 }
 
 /// One class's Markram–Tsodyks means (U, D in s, F in s).
@@ -129,6 +147,20 @@ pub struct LifParams {
     pub input_w_inh: f64,
     /// Generator → neuron delay (ms). Default 1; range [0.1, 100].
     pub input_delay_ms: f64,
+    /// Input form: `current` (default) or `poisson`.
+    pub input: LifInput,
+    /// Poisson input: rate (Hz) of a channel whose encoded value is at the bottom of the
+    /// encoding (0 pA). Default 0; range [0, rate_max_hz].
+    pub rate_min_hz: f64,
+    /// Poisson input: rate (Hz) at the top of the encoding (50 pA); values outside [0, 50] pA
+    /// are clamped. Default 200; range [rate_min_hz, 10000] (at most one spike per 0.1 ms step).
+    pub rate_max_hz: f64,
+    /// Poisson input: amplitude of an input synapse onto an excitatory neuron (nA). Default 18
+    /// (the paper's A for input synapses onto E); range [0, 1000].
+    pub poisson_a_exc: f64,
+    /// Poisson input: amplitude onto an inhibitory neuron (nA). Default 9 (the paper's A for
+    /// input synapses onto I); range [0, 1000].
+    pub poisson_a_inh: f64,
     /// Onset of the first sample (ms). Default 1.
     pub t0_ms: f64,
     /// Duration of one sample (ms): sample k's currents hold from t0 + k·interval. Default 50.
@@ -195,6 +227,11 @@ impl Default for LifParams {
             input_w_exc: 30.0,
             input_w_inh: 15.0,
             input_delay_ms: 1.0,
+            input: LifInput::Current,
+            rate_min_hz: 0.0,
+            rate_max_hz: 200.0,
+            poisson_a_exc: 18.0,
+            poisson_a_inh: 9.0,
             t0_ms: 1.0,
             interval_ms: 50.0,
             readout_delay_ms: 1.0,
@@ -253,6 +290,12 @@ impl LifParams {
         if !pre_inh && !post_inh { self.delay_ee_ms } else { self.delay_other_ms }
     }
 
+    /// Poisson input: the rate (Hz) of a channel with encoded value `x` (pA):
+    /// rate_min + (rate_max − rate_min)·clamp(x / 50, 0, 1).
+    pub fn rate_hz(&self, x: f64) -> f64 {
+        self.rate_min_hz + (self.rate_max_hz - self.rate_min_hz) * (x / ENCODED_TOP_PA).clamp(0.0, 1.0)
+    }
+
     /// C_m in pF: τ_m (ms) / R (MΩ) = nF, × 1000.
     pub fn c_m_pf(&self) -> f64 {
         1000.0 * self.tau_m_ms / self.r_m_mohm
@@ -308,6 +351,10 @@ impl LifParams {
         validate::in_range("lif.input_w_exc", self.input_w_exc, 0.0, 1e5)?;
         validate::in_range("lif.input_w_inh", self.input_w_inh, 0.0, 1e5)?;
         validate::in_range("lif.input_delay_ms", self.input_delay_ms, 0.1, 100.0)?;
+        validate::in_range("lif.rate_max_hz", self.rate_max_hz, 0.0, 10_000.0)?;
+        validate::in_range("lif.rate_min_hz", self.rate_min_hz, 0.0, self.rate_max_hz)?;
+        validate::in_range("lif.poisson_a_exc", self.poisson_a_exc, 0.0, 1000.0)?;
+        validate::in_range("lif.poisson_a_inh", self.poisson_a_inh, 0.0, 1000.0)?;
         validate::in_range("lif.t0_ms", self.t0_ms, 0.1, 1e4)?;
         validate::in_range("lif.interval_ms", self.interval_ms, 0.1, 1e4)?;
         validate::in_range("lif.readout_delay_ms", self.readout_delay_ms, 0.1, self.input_delay_ms)?;

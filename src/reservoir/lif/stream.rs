@@ -2,7 +2,9 @@
 //! 12 amplitude changes (stamp o_k) and advances the engine from the readout of sample k − 1 to
 //! R_k = o_{k+1} + readout delay; the change is first used in step o_k + input delay ≥ R_{k−1}
 //! (`readout_delay_ms ≤ input_delay_ms` is validated), so the steps, their order and the readout
-//! sums are those of the batch run. Only the batch run's last slice is not delivered, and those
+//! sums are those of the batch run. With Poisson input, sample k's spikes are drawn when it
+//! arrives, over its span [R_{k−1}, R_k) (the engine stands at R_{k−1}), from the same
+//! `seed::rng(seed, Noise)` stream in the same order as the batch run. Only the batch run's last slice is not delivered, and those
 //! deliveries would land after the last readout.
 
 use super::{Lif, LifState, VmSampler};
@@ -11,7 +13,11 @@ use crate::reservoir::stream::{check_finite, check_step, Stepper};
 use crate::reservoir::Ops;
 use crate::snn::current_input::CurrentInput;
 use crate::snn::liquid_state::LiquidState;
+use crate::seed::{self, Purpose};
 use crate::snn::time::ms_to_steps;
+use rand_chacha::ChaCha8Rng;
+
+use super::spikes::{draw_sample, SpikeInput};
 
 use super::engine::Engine;
 
@@ -29,6 +35,8 @@ pub(super) struct LifStepper<'a> {
     iv: u64,
     first: u64,
     samples: u64,
+    /// The Poisson input's stream (None with current input).
+    rng: Option<ChaCha8Rng>,
 }
 
 impl<'a> LifStepper<'a> {
@@ -36,13 +44,17 @@ impl<'a> LifStepper<'a> {
         let p = &lif.params;
         let (on, iv, first) = lif.grid();
         let net = &lif.net;
-        let currents = CurrentInput::fed(&net.currents, net.n_in, 4);
-        let engine = Engine::new(net, currents, u64::MAX);
+        let (currents, spikes, rng) = if net.spike_input {
+            (CurrentInput::new(&[], &[]), SpikeInput::new(&net.currents, net.n_in, 64), Some(seed::rng(lif.seed, Purpose::Noise)))
+        } else {
+            (CurrentInput::fed(&net.currents, net.n_in, 4), SpikeInput::none(), None)
+        };
+        let engine = Engine::new(net, currents, u64::MAX).with_spikes(spikes);
         let readout = match p.state {
             LifState::Filtered => Readout::Filtered(LiquidState::streaming(&lif.readout, net.n, first, iv, ms_to_steps(p.state_window_ms) as u64, p.state_tau_ms)),
             LifState::Vm => Readout::Vm(VmSampler::new(&lif.readout, first, iv, usize::MAX, false)),
         };
-        Ok(LifStepper { lif, engine, readout, on, iv, first, samples: 0 })
+        Ok(LifStepper { lif, engine, readout, on, iv, first, samples: 0, rng })
     }
 }
 
@@ -64,10 +76,18 @@ impl Stepper for LifStepper<'_> {
         check_step("maass", k, input, self.lif.net.n_in, out, self.lif.net.n)?;
         check_finite("maass", k, input)?;
         let now = self.engine.now();
-        let o = self.on + self.iv * k;
-        let currents = self.engine.currents_mut();
-        for (c, &x) in input.iter().enumerate() {
-            currents.feed(c, o, x, now)?;
+        if let Some(r) = &mut self.rng {
+            let (from, to) = self.lif.spike_span(k as usize);
+            if from < now {
+                return Err(Error::numerical("lif stepper", format!("sample {k}'s input spikes start at step {from}, before the engine's step {now}")));
+            }
+            draw_sample(&self.lif.params, r, input, from, to, self.engine.spikes_mut());
+        } else {
+            let o = self.on + self.iv * k;
+            let currents = self.engine.currents_mut();
+            for (c, &x) in input.iter().enumerate() {
+                currents.feed(c, o, x, now)?;
+            }
         }
         let until = self.first + self.iv * k;
         let row = match &mut self.readout {

@@ -70,7 +70,56 @@ fn stepper_gives_the_batch_states_for_both_readouts() {
 }
 
 #[test]
+fn poisson_stepper_gives_the_batch_states() {
+    for state in [LifState::Filtered, LifState::Vm] {
+        let m = Lif::new(LifParams { state, input: LifInput::Poisson, ..LifParams::default() }, 9).unwrap();
+        let x = ramp(16);
+        let batch = m.run(x.view()).unwrap().states;
+        let mut st = m.start().unwrap();
+        let mut row = vec![0.0; 135];
+        for k in 0..16 {
+            st.step(x.row(k).as_slice().unwrap(), &mut row).unwrap();
+            let want: Vec<u64> = batch.row(k).iter().map(|v| v.to_bits()).collect();
+            assert_eq!(row.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), want, "{state:?} sample {k}");
+        }
+    }
+}
+
+/// The input spike counts follow the rate law: per channel and sample, Binomial(500, r·h) with
+/// r = rate_min + (rate_max − rate_min)·x/50; pooled over samples of one level, the mean count
+/// is within 5 standard errors, and the spikes of sample k lie in its span.
+#[test]
+fn poisson_input_counts_follow_the_rate_of_the_torque() {
+    let p = LifParams { input: LifInput::Poisson, rate_min_hz: 20.0, rate_max_hz: 220.0, ..LifParams::default() };
+    let m = Lif::new(p, 2).unwrap();
+    let n = 400;
+    let x = Array2::from_shape_fn((n, 12), |(_, c)| c as f64 * 50.0 / 11.0);
+    let sp = m.input_spikes(x.view());
+    for (c, q) in sp.pending.iter().enumerate() {
+        let rate = 20.0 + 200.0 * c as f64 / 11.0;
+        let pr = rate * 1e-4;
+        let (lo, hi) = (m.spike_span(0).0, m.spike_span(n - 1).1);
+        assert!(q.iter().all(|&s| s >= lo && s < hi));
+        let mean = q.len() as f64 / n as f64;
+        let se = (500.0 * pr * (1.0 - pr) / n as f64).sqrt();
+        assert!((mean - 500.0 * pr).abs() < 5.0 * se, "channel {c}: {mean} vs {}", 500.0 * pr);
+    }
+    // the spans tile the run: sample k's starts at the readout of sample k − 1
+    assert_eq!(m.spike_span(1).0, m.readout_stamp(0));
+    assert_eq!(m.spike_span(0).1, m.spike_span(1).0);
+    // more drive → more liquid spikes than with the same column's rate 0 input
+    let quiet = Lif::new(LifParams { input: LifInput::Poisson, rate_max_hz: 0.0, ..LifParams::default() }, 2).unwrap();
+    let count = |l: &Lif| l.spike_stamps(x.view()).unwrap().iter().map(Vec::len).sum::<usize>();
+    assert!(count(&m) > count(&quiet) + 1000);
+    assert!(quiet.input_spikes(x.view()).is_empty());
+}
+
+#[test]
 fn bad_parameters_are_named() {
+    let e = crate::reservoir::build("maass", &crate::reservoir::params::parse_sets(&["input=poisson", "rate_min_hz=300"]).unwrap(), 1).map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("rate_min_hz"), "{e}");
+    let e = crate::reservoir::build("maass", &crate::reservoir::params::parse_sets(&["rate_max_hz=20000"]).unwrap(), 1).map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("rate_max_hz"), "{e}");
     let e = crate::reservoir::build("maass", &crate::reservoir::params::parse_sets(&["v_reset_mv=16"]).unwrap(), 1).map(|_| ()).unwrap_err().to_string();
     assert!(e.contains("v_reset_mv"), "{e}");
     let e = crate::reservoir::build("maass", &crate::reservoir::params::parse_sets(&["lambda=-1"]).unwrap(), 1).map(|_| ()).unwrap_err().to_string();
