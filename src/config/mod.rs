@@ -221,6 +221,9 @@ impl Config {
         if !(1..=self.protocol.seeds).contains(&self.figures.seed) {
             return Err(bad(f, "figures.seed", self.figures.seed, &format!("a seed in [1, protocol.seeds = {}]", p.seeds)));
         }
+        for m in &self.scenarios.clean_only {
+            model("scenarios.clean_only", m)?;
+        }
         for j in &self.scenarios.joint_faults {
             let ok = j.split_once('_').is_some_and(|(l, k)| Leg::parse(l).is_some() && JOINTS.contains(&k));
             if !ok {
@@ -343,5 +346,7 @@ kind = "identity"
         assert!(e.contains("search.model") && e.contains("nope"), "{e}");
         let e = err(&format!("{MIN}\n[scenarios]\njoint_faults = [\"FR_x\"]\n"));
         assert!(e.contains("scenarios.joint_faults"), "{e}");
+        let e = err(&format!("{MIN}\n[scenarios]\nclean_only = [\"nope\"]\n"));
+        assert!(e.contains("scenarios.clean_only") && e.contains("nope"), "{e}");
     }
 }

@@ -18,6 +18,9 @@ pub struct Scenarios {
     /// Apply each fault also to the second half of the training part (fault-aware training);
     /// default false (the paper trains fault-free).
     pub fault_aware_training: bool,
+    /// Models run on clean data only, left out of the fault scenarios (Table II, fault figures),
+    /// e.g. a costly variant; names of [[models]]; default none.
+    pub clean_only: Vec<String>,
 }
 
 impl Default for Scenarios {
@@ -28,6 +31,7 @@ impl Default for Scenarios {
             joint_faults: vec![],
             window: Some(WindowConfig { leg: "FR".into(), start: 200, end: 800 }),
             fault_aware_training: false,
+            clean_only: vec![],
         }
     }
 }

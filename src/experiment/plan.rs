@@ -216,7 +216,7 @@ pub fn terrain_index(terrains: &[Terrain], name: &str) -> usize {
 }
 
 /// The test-set trials of the selected models: every terrain clean, then the fault scenarios on
-/// the fault terrain, each over every seed. The figure model at the figure seed writes traces of
+/// the fault terrain (not for `scenarios.clean_only` models), each over every seed. The figure model at the figure seed writes traces of
 /// its clean runs and of the window scenario.
 pub fn final_trials(config: &Config, terrains: &[Terrain], models: &[ModelRun]) -> Result<Vec<Trial>> {
     let fig_model = config.figure_model();
@@ -233,6 +233,9 @@ pub fn final_trials(config: &Config, terrains: &[Terrain], models: &[ModelRun]) 
                 let tr = traced(seed, &t.name, &Scenario::Clean, true);
                 out.push(trial(m, terrains, ti, Scenario::Clean, false, seed, sp.clone(), tr));
             }
+        }
+        if config.scenarios.clean_only.contains(&m.name) {
+            continue;
         }
         let sp = split(config, terrains[fault_t].data.len(), false)?;
         for s in &scen {

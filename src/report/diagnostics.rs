@@ -87,7 +87,8 @@ pub fn markdown(out: &Path, config: &Config) -> Result<String> {
         "Probe: u(t) ~ U[−1, 1] i.i.d. into all 12 input channels (encoded as each model encodes torques), 4000 samples after the washout, \
          figure seed. MC_k: adjusted R² of the linear reconstruction of u(t − k) from the state, k = 0…50; KQ / GR: effective rank of the \
          final states of independent / noisy-copy streams (Legenstein & Maass 2007); shares: of the summed |delivered jump| into the \
-         liquid neurons (`src/diagnostics/`).\n\n\
+         liquid neurons (`src/diagnostics/`); for a liquid fed by currents or spike trains \
+         directly (no encoder neurons, no noise) the last two columns are its input channels and its background current.\n\n\
          | model | params | state dim (rank) | MC | MC₀ | MC₁…₅ | MC₆…₅₀ | KQ | GR | streams | input: liquid E | liquid I | encoders | noise |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );

@@ -2,7 +2,9 @@
 //! liquid beside the paper's LSM): for each selected model that spikes and is not the figure
 //! model, its clean test MSE (four-leg mean) on every terrain against every other selected model,
 //! and its test MSE under one leg's sensor faults (mean over the faulty-leg scenarios and the four
-//! legs) against the others. Stated from the committed rows alone; the verdict rule is that of
+//! legs) against the others; then against each selected model of the same kind listed before it
+//! (a variant, e.g. another input form), the parameters that differ and the clean test MSE per
+//! terrain with the ratio. Stated from the committed rows alone; the verdict rule is that of
 //! [`super::report_md::summary`] (better or worse by more than one combined std and 1 %).
 
 use std::fmt::Write;
@@ -65,7 +67,48 @@ pub fn paragraph(ctx: &Ctx, t1: &[Cell], t2: &[FaultCell]) -> String {
                 .collect();
             let _ = write!(out, "With one leg's sensors faulty (`{}`, mean over the faulty-leg scenarios and legs) its test MSE is {:.4}: {}. ", ctx.config.scenarios.terrain, me.0, parts.join(", "));
         }
+        variants(&mut out, ctx, t1, s);
         out.push_str("\n\n");
     }
     out
+}
+
+/// The parameters in which two entries differ, `key = a` (of `s`) `vs b` (of `o`).
+fn param_diff(s: &crate::config::ModelRun, o: &crate::config::ModelRun) -> Vec<String> {
+    let mut keys: Vec<&String> = s.params.keys().chain(o.params.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    let show = |v: Option<&toml::Value>| v.map_or("default".to_string(), |v| v.to_string());
+    keys.into_iter().filter(|k| s.params.get(*k) != o.params.get(*k)).map(|k| format!("`{k}` {} vs {}", show(s.params.get(k)), show(o.params.get(k)))).collect()
+}
+
+/// How `s` compares with the same-kind models listed before it, terrain by terrain.
+fn variants(out: &mut String, ctx: &Ctx, t1: &[Cell], s: &crate::config::ModelRun) {
+    let pos = ctx.selected.iter().position(|m| m.name == s.name).unwrap_or(0);
+    for o in ctx.selected[..pos].iter().filter(|o| o.kind == s.kind && o.rls.is_none() && s.rls.is_none()) {
+        let (mut ratios, mut parts, mut better, mut worse) = (vec![], vec![], 0, 0);
+        for t in ctx.terrains() {
+            let cell = |m: &str| t1.iter().find(|c| c.model == m && c.terrain == t && c.part == "test" && c.leg == "mean");
+            let (Some(me), Some(oc)) = (cell(&s.name), cell(&o.name)) else { continue };
+            let (_, k) = verdict(me.mse, oc.mse);
+            better += (k > 0) as i32;
+            worse += (k < 0) as i32;
+            ratios.push(me.mse.0 / oc.mse.0);
+            parts.push(format!("`{t}` {:.4} vs {:.4}", me.mse.0, oc.mse.0));
+        }
+        if ratios.is_empty() {
+            continue;
+        }
+        let geo = (ratios.iter().map(|r| r.ln()).sum::<f64>() / ratios.len() as f64).exp();
+        let diff = param_diff(s, o);
+        let _ = write!(
+            out,
+            "Against `{}`, the same kind with {}: clean test MSE {} — {:.2}× its MSE (geometric mean over {} terrains), clearly better on {better}, clearly worse on {worse}. ",
+            o.name,
+            if diff.is_empty() { "the same parameters".to_string() } else { diff.join(", ") },
+            parts.join(", "),
+            geo,
+            ratios.len()
+        );
+    }
 }
