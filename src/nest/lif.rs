@@ -30,6 +30,7 @@ use crate::atomic_file;
 use crate::error::{Error, Result};
 use crate::reservoir::lif::build::LifNet;
 use crate::reservoir::lif::engine::Engine;
+use crate::simd::Simd;
 use crate::reservoir::lif::neuron::{Consts, Propagators};
 use crate::reservoir::lif::spikes::SpikeInput;
 use crate::reservoir::lif::{generators, Lif, LifParams};
@@ -302,7 +303,7 @@ impl LifCase {
             gens = generators(self.inputs.view(), self.net.n_in, self.onset, self.interval)?;
             CurrentInput::new(&self.net.currents, &gens)
         };
-        let mut engine = Engine::new(&self.net, currents, last_slice).with_spikes(self.spikes.clone());
+        let mut engine = Engine::new(&self.net, currents, last_slice, Simd::chosen()?).with_spikes(self.spikes.clone());
         let all: Vec<usize> = (0..self.net.n).collect();
         let n_pat = self.inputs.nrows();
         let state = LiquidState::new(&all, self.net.n, self.first, self.interval, n_pat, self.window, self.tau);

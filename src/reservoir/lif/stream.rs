@@ -49,7 +49,7 @@ impl<'a> LifStepper<'a> {
         } else {
             (CurrentInput::fed(&net.currents, net.n_in, 4), SpikeInput::none(), None)
         };
-        let engine = Engine::new(net, currents, u64::MAX).with_spikes(spikes);
+        let engine = Engine::new(net, currents, u64::MAX, lif.simd).with_spikes(spikes);
         let readout = match p.state {
             LifState::Filtered => Readout::Filtered(LiquidState::streaming(&lif.readout, net.n, first, iv, ms_to_steps(p.state_window_ms) as u64, p.state_tau_ms)),
             LifState::Vm => Readout::Vm(VmSampler::new(&lif.readout, first, iv, usize::MAX, false)),
