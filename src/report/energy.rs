@@ -15,13 +15,14 @@
 use crate::results::ResultRow;
 
 /// Loihi: energy per synaptic spike operation (minimum), pJ. Davies et al., IEEE Micro 38(1),
-/// 2018, Table 1.
+/// 2018, Table 2 (pre-silicon SDF/SPICE simulation of the 14 nm design; docs/energy.md says how
+/// the value was checked).
 pub const LOIHI_SYNOP_PJ: f64 = 23.6;
 /// Loihi: energy per neuron update (inactive neuron, the common case), pJ. Same table; an active
 /// (spiking) update is 81 pJ, so this is a lower bound.
 pub const LOIHI_NEURON_UPDATE_PJ: f64 = 52.0;
 /// One 32-bit floating-point multiply-add, pJ: 3.7 (fmul) + 0.9 (fadd), 45 nm, 0.9 V. Horowitz,
-/// ISSCC 2014, "Computing's energy problem". Arithmetic only (no memory access).
+/// ISSCC 2014, "Computing's energy problem", Fig. 1.1.9. Arithmetic only (no memory access).
 pub const FP32_MAC_PJ: f64 = 3.7 + 0.9;
 
 /// What the energy column means, for REPORT.md.

@@ -15,6 +15,7 @@ pub mod frontier;
 pub mod grid;
 pub mod plot;
 pub mod report_md;
+pub mod scaling;
 pub mod spiking_summary;
 pub mod stats;
 pub mod table1;

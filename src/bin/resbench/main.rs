@@ -7,6 +7,7 @@ mod cmd_export_lsm;
 mod cmd_grid;
 mod cmd_list;
 mod cmd_merge;
+mod cmd_plot_scaling;
 mod cmd_replay;
 mod cmd_report;
 mod cmd_reproduce;
@@ -65,6 +66,8 @@ enum Command {
     Train(cmd_train::Args),
     /// Stream torque rows through a trained estimator: one GRF/contact row out per row in.
     Estimate(cmd_estimate::Args),
+    /// Draw the scaling figure (CPU time per biological second vs network size) from its CSV.
+    PlotScaling(cmd_plot_scaling::Args),
 }
 
 fn main() {
@@ -87,6 +90,7 @@ fn main() {
         Command::Slurm(a) => cmd_slurm::main(a),
         Command::Train(a) => cmd_train::main(a),
         Command::Estimate(a) => cmd_estimate::main(a),
+        Command::PlotScaling(a) => cmd_plot_scaling::main(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");
