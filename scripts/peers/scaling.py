@@ -8,6 +8,10 @@ part of CI. Run from the repository root after `cargo build --release`:
         [--out /tmp/resbench-scaling] [--csv docs/perf/scaling.csv]
     target/release/resbench plot-scaling --csv docs/perf/scaling.csv --out docs/perf/scaling.svg
 
+Brian2 lives in its own venv (`python3 -m venv V && V/bin/pip install brian2 "numpy<2.3"`:
+brian2 2.9.0 does not import with NumPy 2.4, which lacks ndarray.ptp); its C++ standalone mode
+needs g++.
+
 The family: N = 12 encoders + n_exc + n_inh liquid neurons, the liquid split 14 : 4 as in the
 paper network (N = 30), every other parameter at its default. The connectivity is fixed
 in-degree (E->E 2, E->I 2, I->E 1, I->I 1, as the paper network), so recurrent synapses grow
@@ -59,6 +63,29 @@ def run(cmd, env=None):
     return r
 
 
+COLUMNS = ["tool", "kind", "neurons", "synapses", "noise_events", "bio_s", "cpu_s", "spikes", "load1", "check"]
+
+
+def replay_summary(out, rc):
+    """`resbench replay` output as one CSV-safe field: verdict; spikes; V_m/U_m; states; synapses."""
+    parts = ["ALL MATCH" if rc == 0 else "MISMATCH"]
+    for key, label in (("spikes:", "spikes"), ("V_m/U_m samples:", "V_m/U_m"), ("states:", "states"), ("final synapses:", "final tsodyks")):
+        line = next((l for l in out.splitlines() if l.startswith(key)), None)
+        if line:
+            w = line[len(key):].split()
+            parts.append(f"{label} {w[0]}/{w[2]}")
+    return "; ".join(parts).replace(",", "")
+
+
+def write_csv(path, rows):
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n")
+        w.writeheader()
+        for row in rows:
+            w.writerow({k: row[k] for k in COLUMNS})
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sizes", default="30,100,300,1000,3000,10000")
@@ -99,9 +126,8 @@ def main():
         r = run([sys.executable, os.path.join(PEERS, "nest_lsm.py"), d, "--noise", "replay"], env)
         nt = json.load(open(os.path.join(d, "nest_timing.json")))
         rep = run([rb, "replay", d], env)
-        spk = next((l for l in rep.stdout.splitlines() if l.startswith("spikes:")), "")
-        match = "ALL MATCH" if rep.returncode == 0 else "MISMATCH"
-        print(f"N={n}: replay {match} ({spk})", flush=True)
+        match = replay_summary(rep.stdout, rep.returncode)
+        print(f"N={n}: replay {match}", flush=True)
         rows.append(dict(base, tool="resbench", cpu_s=round(best[0], 6), spikes=meta["resbench_spikes"],
                          load1=round(best[1], 2), check=f"replay vs NEST: {match}"))
         rows.append(dict(base, tool="NEST 3.10", cpu_s=round(nt["simulate_cpu_s"], 6), spikes=nt["spikes"],
@@ -115,14 +141,8 @@ def main():
         for row in rows[-3:]:
             print(f"  {row['tool']:24s} {row['cpu_s']:10.4f} s CPU for {bio:.3f} s bio = "
                   f"{row['cpu_s'] / bio:9.5f} s/s, {row['spikes']} spikes, load {row['load1']}", flush=True)
+        write_csv(a.csv, rows)  # after every size, so an interrupted run keeps its points
 
-    cols = ["tool", "kind", "neurons", "synapses", "noise_events", "bio_s", "cpu_s", "spikes", "load1", "check"]
-    os.makedirs(os.path.dirname(os.path.abspath(a.csv)), exist_ok=True)
-    with open(a.csv, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=cols, lineterminator="\n")
-        w.writeheader()
-        for row in rows:
-            w.writerow({k: row[k] for k in cols})
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), platform.processor())
     print(f"wrote {a.csv} ({len(rows)} rows); {os.cpu_count()} CPUs, {cpu}")
 

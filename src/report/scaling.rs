@@ -137,7 +137,7 @@ pub fn draw(points: &[Point], out: &Path) -> Result<()> {
     let (x0, x1) = span(&mut lines.iter().flat_map(|l| l.1.iter().map(|p| p.0)));
     let (y0, y1) = span(&mut lines.iter().flat_map(|l| l.1.iter().map(|p| p.1)));
     // headroom for the legend in the upper left
-    let y1 = y1 * (y1 / y0).powf(0.45);
+    let y1 = y1 * (y1 / y0).powf(0.3);
     let loads: Vec<f64> = points.iter().map(|p| p.load1).collect();
     let (lmin, lmax) = loads.iter().fold((f64::INFINITY, 0f64), |(a, b), &x| (a.min(x), b.max(x)));
     let caption = format!("CPU time per biological second vs network size (1-min load {lmin:.1}–{lmax:.1})");
@@ -224,7 +224,8 @@ mod tests {
         let out = dir.join("scaling.svg");
         draw(&pts, &out).unwrap();
         let svg = std::fs::read_to_string(&out).unwrap();
-        for s in ["resbench", "NEST", "network size (neurons", "CPU time per biological second (s/s)", "real time", ">1000<", ">10<"] {
+        // plotters writes each text element's content on its own line
+        for s in ["resbench", "NEST", "network size (neurons", "CPU time per biological second (s/s)", "real time", "\n1000\n", "\n10\n"] {
             assert!(svg.contains(s), "missing {s}");
         }
         std::fs::remove_dir_all(&dir).ok();
