@@ -94,14 +94,19 @@ def main():
     ap.add_argument("--resbench", default=os.path.join(ROOT, "target", "release", "resbench"))
     ap.add_argument("--brian-python", default=sys.executable, help="python of a venv with brian2 (default: this one)")
     ap.add_argument("--dataset", default=os.path.join(ROOT, "datasets", "lilibot_flat.csv"))
+    ap.add_argument("--append", action="store_true", help="keep the CSV's rows of the other sizes (re-run or add sizes)")
     ap.add_argument("--repeat", type=int, default=3, help="resbench exports per size up to 1000 neurons (best CPU kept)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
     rb = os.path.join(a.out, "resbench")
     subprocess.run(["cp", a.resbench, rb], check=True)  # private copy, immune to rebuilds
+    sizes = [int(s) for s in a.sizes.split(",")]
     rows = []
-    for n in [int(s) for s in a.sizes.split(",")]:
+    if a.append and os.path.exists(a.csv):
+        with open(a.csv, newline="") as f:
+            rows = [r for r in csv.DictReader(f) if int(r["neurons"]) not in sizes or r["kind"] != "lsm"]
+    for n in sizes:
         e, i = split(n)
         pats = PATTERNS.get(n, max(10, int(300000 / n)))
         d = os.path.join(a.out, f"lsm{n}")
@@ -141,6 +146,7 @@ def main():
         for row in rows[-3:]:
             print(f"  {row['tool']:24s} {row['cpu_s']:10.4f} s CPU for {bio:.3f} s bio = "
                   f"{row['cpu_s'] / bio:9.5f} s/s, {row['spikes']} spikes, load {row['load1']}", flush=True)
+        rows.sort(key=lambda r: (r["kind"], int(r["neurons"])))
         write_csv(a.csv, rows)  # after every size, so an interrupted run keeps its points
 
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), platform.processor())
