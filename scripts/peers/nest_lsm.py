@@ -104,15 +104,12 @@ def main():
             node[f"noise{j}"] = pg
             node[f"noiseJ{j}"] = pg
 
-    tsodyks = []
     for c in conns:
         syn = {"synapse_model": c["synapse_model"], "weight": float(c["weight"]), "delay": float(c["delay_ms"])}
         if c["synapse_model"] == "tsodyks_synapse":
             for k in ("U", "u", "x", "y", "tau_psc", "tau_fac", "tau_rec"):
                 syn[k] = float(c[k])
-        sc = nest.Connect(node[c["pre"]], node[c["post"]], "one_to_one", syn_spec=syn, return_synapsecollection=True)
-        if c["synapse_model"] == "tsodyks_synapse":
-            tsodyks.append((c, sc))
+        nest.Connect(node[c["pre"]], node[c["post"]], "one_to_one", syn_spec=syn)
 
     rec = nest.Create("spike_recorder")
     pops = [enc, exc] + ([inh] if inh is not None else [])
@@ -167,12 +164,27 @@ def main():
     with open(os.path.join(d, prefix + "connections_final.csv"), "w") as f:
         cols = ["pre", "post", "synapse_model", "weight", "delay_ms", "U", "u", "x", "y", "tau_psc", "tau_fac", "tau_rec"]
         f.write(",".join(cols) + "\n")
-        fin = {id(c): sc.get(["u", "x", "y"]) for c, sc in tsodyks}
+        # NEST sorts its connections by source before the first step, so a SynapseCollection
+        # kept from Connect no longer points at the same synapses: read the final states with
+        # GetConnections and match them to the file's rows by (pre, post, weight, delay, U,
+        # tau_fac, tau_rec), all unchanged by the run (a multapse's copies in creation order).
+        label = {}
+        for name, col in node.items():
+            if name[:3] in ("enc",) or name[:1] in ("E", "I"):
+                label[col.tolist()[0]] = name
+        key = lambda pre, post, w, d, U, tf, tr: (pre, post, float(w), round(float(d), 10), float(U), float(tf), float(tr))
+        fin = {}
+        sc = nest.GetConnections(synapse_model="tsodyks_synapse")
+        if len(sc):
+            st = sc.get(["source", "target", "weight", "delay", "U", "tau_fac", "tau_rec", "u", "x", "y"])
+            for i in range(len(st["source"])):
+                k = key(label[st["source"][i]], label[st["target"][i]], *(st[n][i] for n in ("weight", "delay", "U", "tau_fac", "tau_rec")))
+                fin.setdefault(k, []).append((st["u"][i], st["x"][i], st["y"][i]))
         for c in conns:
             row = dict(c)
-            if id(c) in fin:
-                g = fin[id(c)]
-                row["u"], row["x"], row["y"] = (repr(float(np.atleast_1d(g[k])[0])) for k in ("u", "x", "y"))
+            if c["synapse_model"] == "tsodyks_synapse":
+                got = fin[key(c["pre"], c["post"], c["weight"], c["delay_ms"], c["U"], c["tau_fac"], c["tau_rec"])].pop(0)
+                row["u"], row["x"], row["y"] = (repr(float(v)) for v in got)
             f.write(",".join(str(row[k]) for k in cols) + "\n")
     timing = {
         "nest_version": nest.__version__,
