@@ -146,13 +146,15 @@ fn slopes_trot_like_flat_ground() {
 }
 
 #[test]
-#[ignore = "open defect: at rest with the servo model, hip1/hip2 gear torques disagree with the statics of the measured foot forces (up to 1 N·m, HL hip2); run with --ignored"]
 fn standing_still_grfs_balance_and_torques_match_statics() {
     for terrain in [Terrain::Flat, Terrain::DOWNHILL] {
         let (cfg, ds, d) = standing(terrain);
         let g = d.gravity;
         let total: f64 = ds.grf.row(ds.len() - 1).sum();
         assert!((total / (d.mass_kg * g) - 1.0).abs() < 0.03, "{terrain:?}: ΣGRF {total} vs m·g");
+        // At rest the ground's forces on the four feet balance the weight horizontally too.
+        let horizontal = (0..2).map(|k| d.snapshot.iter().map(|s| s.foot_force[k]).sum::<f64>().abs()).fold(0.0, f64::max);
+        assert!(horizontal < 0.03 * d.mass_kg * g, "{terrain:?}: horizontal foot forces sum to {horizontal} N");
         let servo = &cfg.params.servo;
         let m = servo.motor();
         // A motor at rest delivers η·K_m·i = τ_joint + f with |f| ≤ τ_c (stiction): the
@@ -160,6 +162,8 @@ fn standing_still_grfs_balance_and_torques_match_statics() {
         let band = servo.coulomb_friction_nm + m.efficiency * m.km * servo.current_unit_a + 0.02;
         for (l, s) in d.snapshot.iter().enumerate() {
             for j in 0..3 {
+                // Statics of the distal chain (links j…2 and the foot) about joint j: the
+                // free revolute joint carries torque about its axis only through the gear.
                 let p = s.joint_point[j];
                 let mut mo = cross(sub(s.contact_point, p), s.foot_force);
                 for i in j..3 {
@@ -168,11 +172,9 @@ fn standing_still_grfs_balance_and_torques_match_statics() {
                 }
                 let expected = -dot(s.joint_axis[j], mo);
                 let got = s.torque[j];
-                // 0.02 N·m + 5 %: the gear torque is read as the last sub-step's spring impulse × substeps.
-                if j == 0 {
-                    continue; // hip1 (abduction) at rest disagrees with statics by up to 0.2 N·m: open defect
-                }
-                let tol = 0.02 + 0.05 * expected.abs();
+                // Foot force and gear torque are both means over the last 50 ms window (a single
+                // step's contact impulse is not a static force, docs/robot.md §3).
+                let tol = 0.02 + 0.03 * expected.abs();
                 assert!((got - expected).abs() < tol, "{terrain:?} leg {l} joint {j}: joint torque {got} vs statics {expected}");
                 let from_current = m.efficiency * m.km * s.current[j];
                 assert!((from_current - expected).abs() <= band, "{terrain:?} leg {l} joint {j}: η·K_m·i = {from_current} vs statics {expected} (band {band})");

@@ -24,10 +24,16 @@ pub struct LegSnapshot {
     pub foot_centre: [f64; 3],
     /// Point of the foot sphere touching the ground (centre − radius · ground normal), m.
     pub contact_point: [f64; 3],
-    /// The ground's whole contact force on the foot (normal + friction, the GRF readout), N.
+    /// The ground's whole contact force on the foot (normal + friction, the GRF readout),
+    /// mean over the run's last sample window, N. A single step's contact impulse is not a
+    /// static force: at rest the solver shares a foot's impulse unevenly between successive
+    /// steps (one step ≈ 0.5 N, the next ≈ 11 N, every few steps), while the window mean is the
+    /// force the leg balances (momentum over the window; docs/robot.md §3).
     pub foot_force: [f64; 3],
-    /// The true joint torque of hip1, hip2, knee in the last step (the gear torque on the
-    /// child about +axis), N·m.
+    /// The same force in the last physics step alone, N.
+    pub foot_force_last_step: [f64; 3],
+    /// The true joint torque of hip1, hip2, knee (the gear torque on the child about +axis),
+    /// mean over the same window as `foot_force`, N·m.
     pub torque: [f64; 3],
     /// The motor current of hip1, hip2, knee in the last step, A.
     pub current: [f64; 3],
@@ -92,7 +98,10 @@ pub fn ground_contacts(world: &PhysicsWorld, robot: &Robot, dt: f64, sum: &mut [
 }
 
 /// The static-balance snapshot of leg `leg` (servos in data order).
-pub fn snapshot(world: &PhysicsWorld, robot: &Robot, servos: &[Servo; 12], leg: usize, p: &SimParams, ground_normal: Vec3) -> LegSnapshot {
+/// `foot_force_mean` is the leg's mean foot force and `torque_mean` the 12 mean gear torques
+/// over the last sample window.
+#[allow(clippy::too_many_arguments)]
+pub fn snapshot(world: &PhysicsWorld, robot: &Robot, servos: &[Servo; 12], leg: usize, p: &SimParams, ground_normal: Vec3, foot_force_mean: [f64; 3], torque_mean: &[f64; 12]) -> LegSnapshot {
     let h = &robot.legs[leg];
     let mut s = LegSnapshot::default();
     for j in 0..3 {
@@ -105,13 +114,14 @@ pub fn snapshot(world: &PhysicsWorld, robot: &Robot, servos: &[Servo; 12], leg: 
         let b = &world.bodies[h.links[j]];
         s.link_com[j] = v3(b.center_of_mass());
         s.link_mass[j] = b.mass() as f64;
-        s.torque[j] = servos[3 * leg + j].gear_torque;
+        s.torque[j] = torque_mean[3 * leg + j];
         s.current[j] = servos[3 * leg + j].current;
     }
     let centre = world.bodies[h.links[2]].position().transform_point(h.foot_local);
     s.foot_centre = v3(centre);
     s.contact_point = v3(centre - ground_normal * p.foot_radius_m as f32);
-    s.foot_force = v3(sensors::foot_force(world, robot, leg, p.dt_s, p.substeps));
+    s.foot_force = foot_force_mean;
+    s.foot_force_last_step = v3(sensors::foot_force(world, robot, leg, p.dt_s, p.substeps));
     if let Some(pair) = world.contact_pair(robot.ground, h.foot_collider) {
         let sign = if pair.collider1 == robot.ground { 1.0 } else { -1.0 };
         s.contact_normal_force = v3(pair.total_impulse() * (sign / p.dt_s) as f32);

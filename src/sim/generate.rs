@@ -131,6 +131,10 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
     ip.num_solver_iterations = p.substeps;
     ip.num_internal_pgs_iterations = p.pgs_iterations;
     ip.warmstart_joints = p.warmstart_joints;
+    // One friction constraint per contact point (a foot sphere has one): rapier then writes
+    // each point's step-total friction impulse, the GRF readout's friction part (sensors.rs).
+    // For the single-point foot contacts it solves the same as the default simplified model.
+    ip.friction_model = FrictionModel::Coulomb;
     ip.static_contact_softness = SpringCoefficients::new(p.foot_contact_hz as f32, p.foot_contact_damping_ratio as f32);
     // A recycled contact keeps stale user-facing impulses: the GRF readout needs fresh ones.
     ip.contact_recycling = false;
@@ -180,6 +184,8 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
     let mut window = Window::default();
     let mut contact_sum = [0.0f64; 4];
     let mut currents = [0.0f64; 12];
+    let mut last_window_force = [[0.0f64; 3]; 4];
+    let mut last_window_torque = [0.0f64; 12];
     let mut k = 0usize;
     for step in 1..=total_steps {
         let t = step as f64 * p.dt_s;
@@ -239,6 +245,15 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
         if step <= warm_steps {
             continue;
         }
+        if step + sps > total_steps {
+            for (leg, f) in last_window_force.iter_mut().enumerate() {
+                let v = sensors::foot_force(&world, &robot, leg, p.dt_s, p.substeps);
+                *f = [f[0] + v.x as f64 / sps as f64, f[1] + v.y as f64 / sps as f64, f[2] + v.z as f64 / sps as f64];
+            }
+            for (m, s) in last_window_torque.iter_mut().zip(&servos) {
+                *m += s.gear_torque / sps as f64;
+            }
+        }
         window.push(&currents, &sensors::read_grf(&world, &robot, p.dt_s, p.substeps), &reads);
         diag.recorded_steps += 1;
         if ground_contacts(&world, &robot, p.dt_s, &mut contact_sum) {
@@ -268,7 +283,7 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
         }
     }
     let normal = Rotation::from_axis_angle(Vec3::Y, cfg.terrain.pitch_about_y() as f32) * Vec3::Z;
-    diag.snapshot = core::array::from_fn(|leg| snapshot(&world, &robot, &servos, leg, p, normal));
+    diag.snapshot = core::array::from_fn(|leg| snapshot(&world, &robot, &servos, leg, p, normal, last_window_force[leg], &last_window_torque));
     let t_s = Array1::from_shape_fn(n, |i| i as f64 * p.sample_period_s);
     let mut ds = Dataset::new(format!("resbench simulate ({})", cfg.terrain.label()), t_s, torques, grf);
     ds.extra = EXTRA_COLUMNS.iter().map(|s| s.to_string()).zip(extra).collect();

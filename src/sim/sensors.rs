@@ -10,9 +10,10 @@
 //!   of the instant value (quantised after averaging).
 //! - Vertical GRF (`contact`): the world-z component of the ground's whole contact force on the
 //!   foot, normal plus friction, F = (Σ n·λₙ + Σ λₜ) / dt. rapier accumulates the normal impulse
-//!   over the sub-steps (`ContactPair::total_impulse`), exact; the friction impulse is the last
-//!   sub-step's (`warmstart_tangent_world`, on collider 1, one per manifold) × substeps; contact
-//!   recycling is off so that these are fresh every step. On flat ground friction has no
+//!   over the sub-steps (`ContactPair::total_impulse`), exact; with the Coulomb friction model
+//!   (one friction constraint per contact point) rapier also accumulates the friction impulse
+//!   over the sub-steps (`ContactData::tangent_impulse`, in the point's tangent basis), exact
+//!   too; contact recycling is off so that these are fresh every step. On flat ground friction has no
 //!   vertical part; on a slope the normal alone would sum to m·g·cos²θ and only normal +
 //!   friction balances m·g (docs/robot.md §3), as a force sensor between tibia and foot measures
 //!   in statics. `instant` takes the last physics step before t_k, `mean` the cycle's mean.
@@ -29,7 +30,7 @@ use super::servo::ServoParams;
 /// Name of the torque readout, for the sidecar.
 pub const TORQUE_READOUT: &str = "present_current: motor current read per servo at its bus instant, quantised to 2.69 mA, × read_torque_per_a (motor-side torque on the child link about +axis)";
 /// Name of the GRF readout, for the sidecar.
-pub const GRF_READOUT: &str = "contact: world-z component of the ground's contact force on the foot, normal (total impulse / dt) + friction (last sub-step's impulse × substeps / dt)";
+pub const GRF_READOUT: &str = "contact: world-z component of the ground's contact force on the foot, normal + Coulomb friction, each the step's total impulse / dt";
 
 /// How a sample summarises its window.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
@@ -74,11 +75,32 @@ pub fn foot_force(world: &PhysicsWorld, robot: &Robot, leg: usize, dt: f64, subs
     let Some(pair) = world.contact_pair(robot.ground, robot.legs[leg].foot_collider) else { return Vec3::ZERO };
     // Both impulses act on collider 1; the foot is collider 2 unless the pair is stored the other way.
     let sign = if pair.collider1 == robot.ground { -1.0f32 } else { 1.0 };
-    // rapier's default (simplified) friction model solves one friction impulse per manifold and
-    // writes the same world vector to each of its points: count it once per manifold.
-    let friction: Vec3 = pair.solver_manifolds().iter().filter_map(|m| m.points.first()).map(|pt| pt.data.warmstart_tangent_world).sum();
+    // Coulomb friction model (generate.rs): one friction constraint per contact point, whose
+    // step total (all sub-steps) rapier writes to `tangent_impulse` in the point's tangent
+    // basis (t₁, n₁ × t₁), t₁ = `tangent_basis(n₁)`, n₁ = −manifold normal; like the normal
+    // impulse, it acts on collider 1.
+    let mut friction = Vec3::ZERO;
+    for m in pair.solver_manifolds() {
+        let n1 = -m.data.normal;
+        let t1 = tangent_basis(n1);
+        let t2 = n1.cross(t1);
+        for pt in &m.points {
+            friction += t1 * pt.data.tangent_impulse.x + t2 * pt.data.tangent_impulse.y;
+        }
+    }
+    let _ = substeps;
     // total_impulse() is the impulse pushing the colliders apart along the normal from 1 to 2.
-    (pair.total_impulse() * (-sign) + friction * (sign * substeps as f32)) / dt as f32
+    (pair.total_impulse() * (-sign) + friction * sign) / dt as f32
+}
+
+/// The first friction direction rapier's solver uses for a contact of force direction `n`
+/// (unit): the branchless orthonormal vector of Duff et al., "Building an orthonormal basis,
+/// revisited" (JCGT 2017), as in rapier's `OrthonormalBasis::orthonormal_vector`.
+pub fn tangent_basis(n: Vec3) -> Vec3 {
+    let sign = 1.0f32.copysign(n.z);
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    Vec3::new(b, sign + n.y * n.y * a, -n.y)
 }
 
 /// The 4 vertical GRFs after a physics step, N.
