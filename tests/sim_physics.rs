@@ -60,6 +60,12 @@ fn trot_stats(g: &[Vec<f64>], weight_n: f64) -> ([f64; 2], [f64; 2], [f64; 4]) {
     (diag, lat, stance)
 }
 
+/// Largest minus smallest of the four stance fractions.
+fn spread(stance: &[f64; 4]) -> f64 {
+    let (lo, hi) = stance.iter().fold((f64::MAX, f64::MIN), |(a, b), s| (a.min(*s), b.max(*s)));
+    hi - lo
+}
+
 fn grf_columns(ds: &Dataset) -> Vec<Vec<f64>> {
     (0..4).map(|l| ds.grf.column(l).to_vec()).collect()
 }
@@ -110,6 +116,8 @@ fn upright_walking_trot_and_balance_on_flat_ground() {
         assert!((h0 - 0.03..=h0 + 0.02).contains(&p[2]), "trunk height {} outside [{}, {}]", p[2], h0 - 0.03, h0 + 0.02);
     }
     assert_trot("flat", &grf_columns(ds), d.mass_kg * d.gravity);
+    let (_, _, stance) = trot_stats(&grf_columns(ds), d.mass_kg * d.gravity);
+    assert!(spread(&stance) < 0.1, "flat: stance fractions {stance:?}");
     assert_balance("flat", ds, d.mass_kg * d.gravity);
     let tmax = ds.torques.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let limit = cfg.params.servo.read_torque(cfg.params.servo.current_limit_a);
@@ -133,15 +141,18 @@ fn slopes_trot_like_flat_ground() {
         for k in 0..2 {
             assert!(diag[k] > fdiag[k] - 0.2, "{name}: diagonal correlation {} vs flat {}", diag[k], fdiag[k]);
         }
-        // Downhill: the four stance fractions within 0.1. Uphill (like flat ground) the hind
-        // feet stay on the ground ≈ 0.2 of a cycle longer than the front feet (docs/robot.md §5).
-        let (lo, hi) = stance.iter().fold((f64::MAX, f64::MIN), |(a, b), s| (a.min(*s), b.max(*s)));
-        let spread = if downhill { 0.1 } else { 0.3 };
-        assert!(hi - lo < spread, "{name}: stance fractions {stance:?}");
+        // The four stance fractions within 0.1 of each other (the support-centring trim,
+        // docs/robot.md §5; without it the hind feet stayed loaded ≈ 0.2 of a cycle longer).
+        assert!(spread(&stance) < 0.1, "{name}: stance fractions {stance:?}");
         let n = ds.len();
         let front: f64 = (0..n).map(|i| ds.grf[[i, 0]] + ds.grf[[i, 2]]).sum();
         let hind: f64 = (0..n).map(|i| ds.grf[[i, 1]] + ds.grf[[i, 3]]).sum();
-        assert!(if downhill { front > hind } else { hind > front }, "{name}: the downhill legs carry more ({front} vs {hind})");
+        // Support centring leans the support pattern under the COM until the trunk's mean pitch
+        // is the ground's: neither pair carries the robot alone.
+        let share = front / (front + hind);
+        assert!((0.35..0.65).contains(&share), "{name}: the front legs carry {share} of the weight");
+        let rel: f64 = d.trunk_rpy.iter().map(|r| r[1] + cfg.terrain.radians()).sum::<f64>() / d.trunk_rpy.len() as f64;
+        assert!(rel.abs() < 1f64.to_radians(), "{name}: mean trunk pitch {}° from the ground's", rel.to_degrees());
     }
 }
 

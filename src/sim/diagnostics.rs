@@ -50,6 +50,8 @@ pub struct Diagnostics {
     pub trunk_rpy: Vec<[f64; 3]>,
     /// Speed-trim stride scale at each sample.
     pub stride_scale: Vec<f64>,
+    /// Support-centring shift of the foot targets at each sample (forward positive), m.
+    pub centring: Vec<f64>,
     /// Vertical component of each foot's contact normal force, window-mean at each sample, N.
     pub contact_normal_z: Vec<[f64; 4]>,
     /// Total robot mass (payload included) at each sample, kg.

@@ -26,6 +26,16 @@
 //! - pitch: the trunk pitch low-passed with τ_p = 0.5 s, p̄, shifts every foot target forward by
 //!   Δx = k_p · h · sin p̄ (nose down → feet forward), so that on a slope the legs stand closer
 //!   to the vertical and the trunk does not pitch into the slope; k_p = `pitch_compensation`.
+//! - support centring (while walking): the ground's slope along the trunk, ĝ, is estimated from
+//!   the stance feet — for the diagonal pair in mid-stance, leg kinematics of the encoder angles
+//!   give the vector d from the hind to the front foot in the trunk frame, the IMU's roll and
+//!   pitch give its world rise d_z, and ĝ low-passes d_z/d_x (τ = 1 s; the two diagonals'
+//!   cross-slope parts cancel). The trunk's pitch relative to the ground, p_r = p̄ + atan ĝ,
+//!   drives an integral shift of every foot target, ċ = h·sin(p_r)/τ_c (|c| ≤ 2 cm,
+//!   τ_c = `support_centring_tau_s`): a trunk that tips nose-up moves its feet back under the
+//!   COM until its mean pitch is the ground's. Without it the trot tipped backwards about each
+//!   diagonal support line (≈ 2° per stance, the support line ahead of the COM because the feet
+//!   lag their sweeping targets), so the hind swing foot landed early and the front one late.
 //! - speed: v̄ is the forward trunk speed (along the ground's walking direction) low-passed with
 //!   time constant τ; after the ramp the stride scale s integrates ṡ = k_v (v* − v̄) / v*,
 //!   clamped to `stride_scale_range`.
@@ -50,6 +60,16 @@ pub const PITCH_TAU_S: f64 = 0.5;
 /// Phase offsets of the legs in data order FR, HR, FL, HL, in cycles.
 pub const LEG_PHASE: [f64; 4] = [0.0, 0.5, 0.5, 0.0];
 
+/// The part of the stance phase (fractions of β) in which the terrain estimate reads a diagonal
+/// pair's feet: away from touch-down and lift-off, where a foot may not bear load yet.
+pub const STANCE_READ_WINDOW: [f64; 2] = [0.2, 0.8];
+
+/// Time constant of the low-passed terrain slope estimate, s.
+pub const TERRAIN_TAU_S: f64 = 1.0;
+
+/// Largest support-centring shift, m.
+pub const CENTRING_MAX_M: f64 = 0.02;
+
 /// What the gait needs to know about the trunk each step.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct TrunkFeedback {
@@ -63,6 +83,10 @@ pub struct TrunkFeedback {
     pub lateral: f64,
     /// Trunk pitch (nose down positive, ZYX), rad.
     pub pitch: f64,
+    /// Trunk roll (ZYX), rad.
+    pub roll: f64,
+    /// The 12 joint angles as the servos' encoders read them in the last step, data order, rad.
+    pub joint_angles: [f64; 12],
 }
 
 /// The foot target of a leg at phase θ (cycles, in [0, 1)) relative to its nominal point:
@@ -85,6 +109,8 @@ pub struct Gait {
     pitch_lp: f64,
     stride: f64,
     diff: f64,
+    terrain_slope: f64,
+    centring: f64,
     targets: [f64; 12],
 }
 
@@ -95,7 +121,7 @@ impl Gait {
         for l in 0..4 {
             targets[3 * l] = p.hip1_command_rad;
         }
-        Gait { geom: LegGeometry::new(p), phase: 0.0, speed_lp: 0.0, pitch_lp: 0.0, stride: 1.0, diff: 0.0, targets }
+        Gait { geom: LegGeometry::new(p), phase: 0.0, speed_lp: 0.0, pitch_lp: 0.0, stride: 1.0, diff: 0.0, terrain_slope: 0.0, centring: 0.0, targets }
     }
 
     /// Current joint targets, data order (leg-major: FR h1, h2, k, HR …), rad.
@@ -111,6 +137,48 @@ impl Gait {
     /// The current left/right stride difference d of the heading trim.
     pub fn stride_difference(&self) -> f64 {
         self.diff
+    }
+
+    /// The support-centring shift c of every foot target (forward positive), m.
+    pub fn centring(&self) -> f64 {
+        self.centring
+    }
+
+    /// The low-passed terrain slope along the trunk's x axis (rise per metre forward).
+    pub fn terrain_slope(&self) -> f64 {
+        self.terrain_slope
+    }
+
+    /// The slope of the ground along the trunk's x axis under a diagonal stance pair (rise per
+    /// metre forward, from the hind foot to the front foot), from the measured joint angles
+    /// (leg kinematics in the trunk frame) and the trunk's roll and pitch (an IMU), or `None`
+    /// unless exactly one diagonal pair is in mid-stance.
+    pub fn stance_slope(&self, p: &SimParams, duty: f64, fb: &TrunkFeedback) -> Option<f64> {
+        let mid = |l: usize| {
+            let th = self.leg_phase(l);
+            th > STANCE_READ_WINDOW[0] * duty && th < STANCE_READ_WINDOW[1] * duty
+        };
+        let pairs = [(0usize, 3usize), (2, 1)]; // (front, hind): FR–HL, FL–HR
+        let mut found = pairs.iter().copied().filter(|&(f, h)| mid(f) && mid(h));
+        let (f, h) = found.next()?;
+        if found.next().is_some() {
+            return None;
+        }
+        // foot position in the trunk frame (x forward, y left, z up), hip1 at (±hip_x, ±hip_y, 0)
+        let foot = |l: usize| {
+            let (x, z) = self.geom.forward(fb.joint_angles[3 * l + 1], fb.joint_angles[3 * l + 2]);
+            let (sx, sy) = (if l % 2 == 0 { 1.0 } else { -1.0 }, if l >= 2 { 1.0 } else { -1.0 });
+            [sx * p.hip_x_m + x, sy * (p.hip_y_m + p.hip_lateral_offset_m), -p.hip_offset_m + z]
+        };
+        let (a, b) = (foot(f), foot(h));
+        let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+        // world z of a trunk-frame vector (ZYX roll φ, pitch θ with θ > 0 nose down)
+        let (sp, cp) = fb.pitch.sin_cos();
+        let (sr, cr) = fb.roll.sin_cos();
+        let dz = -sp * d[0] + cp * sr * d[1] + cp * cr * d[2];
+        // the lateral part of the diagonal sees the ground's cross slope, not its pitch: the two
+        // diagonals' lateral parts have opposite signs and cancel in the low-passed mean
+        Some(dz / d[0])
     }
 
     /// Phase of leg `l` in cycles, [0, 1).
@@ -157,6 +225,7 @@ impl Gait {
         let target = cmd.speed_m_s * speed_factor;
         self.speed_lp += (fb.forward_speed - self.speed_lp) * (dt / p.speed_trim_tau_s).min(1.0);
         self.pitch_lp += (fb.pitch - self.pitch_lp) * (dt / PITCH_TAU_S).min(1.0);
+        let height = a * p.swing_height_m;
         if env >= 1.0 && cmd.amplitude > 0.5 {
             if target > 0.0 {
                 let [lo, hi] = p.stride_scale_range;
@@ -164,11 +233,19 @@ impl Gait {
             }
             let e = (fb.yaw - cmd.heading_rad) + fb.lateral / lateral_m + p.yaw_rate_gain_s * (fb.yaw_rate - cmd.turn_rate_rad_s);
             self.diff = (p.heading_trim_gain * e).clamp(-p.heading_trim_max, p.heading_trim_max);
+            // only while walking: the estimate needs the diagonal pairs to alternate
+            if p.support_centring_tau_s > 0.0 && target > 0.0 && height > 0.0 {
+                if let Some(slope) = self.stance_slope(p, duty, &fb) {
+                    self.terrain_slope += (slope - self.terrain_slope) * (dt / TERRAIN_TAU_S).min(1.0);
+                }
+                // pitch relative to the ground (nose down positive): world pitch minus the ground's
+                let relative = self.pitch_lp + self.terrain_slope.atan();
+                self.centring = (self.centring + self.geom.depth() * relative.sin() * dt / p.support_centring_tau_s).clamp(-CENTRING_MAX_M, CENTRING_MAX_M);
+            }
         }
         let base = a * self.stride * target / f * duty;
-        let height = a * p.swing_height_m;
         let depth = self.geom.depth();
-        let shift = p.pitch_compensation * depth * self.pitch_lp.sin();
+        let shift = p.pitch_compensation * depth * self.pitch_lp.sin() + self.centring;
         let max_change = p.servo.no_load_speed_rad_s * dt;
         for l in 0..4 {
             let side = if l >= 2 { 1.0 + self.diff } else { 1.0 - self.diff };

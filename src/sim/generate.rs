@@ -29,7 +29,7 @@ use super::ground::{rough_extent, GroundHooks};
 use super::params::SimParams;
 use super::robot::{self, Robot};
 use super::sensors::{self, SamplingSpec, Window};
-use super::servo::Servo;
+use super::servo::{encoder_counts, Servo, ENCODER_COUNTS};
 use super::terrain::Terrain;
 use crate::data::Dataset;
 use crate::error::{Error, Result};
@@ -184,6 +184,7 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
     let mut window = Window::default();
     let mut contact_sum = [0.0f64; 4];
     let mut currents = [0.0f64; 12];
+    let mut measured_q = [0.0f64; 12];
     let mut last_window_force = [[0.0f64; 3]; 4];
     let mut last_window_torque = [0.0f64; 12];
     let mut k = 0usize;
@@ -199,8 +200,10 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
             forward_speed: trunk.linvel().dot(forward) as f64,
             yaw: rpy[2],
             pitch: rpy[1],
+            roll: rpy[0],
             yaw_rate: trunk.angvel().z as f64,
             lateral: pos.y as f64,
+            joint_angles: measured_q,
         };
         let (ff, vf) = schedule.at(t);
         let cmd = commands.at(t);
@@ -211,6 +214,7 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
             for (j, h) in handles.joints.iter().enumerate() {
                 let i = 3 * leg + j;
                 let (q, _, _) = joint_state(&world, *h);
+                measured_q[i] = encoder_counts(q) * std::f64::consts::TAU / ENCODER_COUNTS;
                 let v = servos[i].voltage(&p.servo, gait.targets()[i], q, p.dt_s);
                 let tau = servos[i].gear_torque;
                 servos[i].drive(&p.servo, &motor, v, tau, p.dt_s);
@@ -274,6 +278,7 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
             diag.trunk_pos.push(v3(trunk.translation()));
             diag.trunk_rpy.push(roll_pitch_yaw(*trunk.rotation()));
             diag.stride_scale.push(gait.stride_scale());
+            diag.centring.push(gait.centring());
             diag.contact_normal_z.push(contact_sum.map(|v| v / sps as f64));
             diag.mass_at_sample.push(robot.mass_kg - c.payload_kg + payload);
             diag.amplitude.push(cmd.amplitude);

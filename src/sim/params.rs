@@ -104,6 +104,11 @@ pub struct SimParams {
     /// Pitch trim: fraction of the trunk's (low-passed) pitch by which the feet are shifted to
     /// stand vertically, Δx = k·h·sin(pitch) (default 1.0, range [0, 2]; estimate). 0 disables it.
     pub pitch_compensation: f64,
+    /// Support centring: time constant of the integral trim that shifts every foot target
+    /// until the trunk's mean pitch relative to the ground (ground slope estimated from the
+    /// stance feet) is zero, i.e. until the support pattern is centred under the COM, s
+    /// (default 1.0 s; estimate, slower than the 0.53 s gait cycle; 0 disables it). See `gait.rs`.
+    pub support_centring_tau_s: f64,
     /// Yaw-rate term of the heading error, e = ψ + y/0.5 m + k_ω·ω (default 0.5 s; estimate:
     /// damps the heading loop).
     pub yaw_rate_gain_s: f64,
@@ -165,6 +170,7 @@ impl Default for SimParams {
             heading_trim_gain: 2.0,
             heading_trim_max: 0.3,
             pitch_compensation: 1.0,
+            support_centring_tau_s: 1.0,
             yaw_rate_gain_s: 0.5,
             dt_s: 0.001,
             substeps: 4,
@@ -222,6 +228,7 @@ impl SimParams {
             ("foot_contact_damping_ratio", self.foot_contact_damping_ratio),
             ("hip_lateral_offset_m", self.hip_lateral_offset_m),
             ("yaw_rate_gain_s", self.yaw_rate_gain_s),
+            ("support_centring_tau_s", self.support_centring_tau_s),
             ("stand_s", self.stand_s),
             ("ramp_s", self.ramp_s),
             ("target_speed_m_s", self.target_speed_m_s),
