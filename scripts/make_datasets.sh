@@ -13,3 +13,7 @@ for t in flat downhill uphill rough; do
       --torque-sampling instant --grf-sampling instant --out datasets/realistic_${t}_run$s.csv
   done
 done
+for s in 1 2; do
+  $B simulate --terrain flat --samples 5000 --seed $s --commands --friction-patches --payload-steps \
+    --torque-sampling instant --grf-sampling instant --out datasets/realistic_payload_run$s.csv
+done
