@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use resbench::data::{csv, Dataset};
+use resbench::sim::disturbances::Disturbances;
 use resbench::sim::{generate_with_diagnostics, CommandParams, Diagnostics, SimConfig, Terrain};
 
 type Run = (SimConfig, Dataset, Diagnostics);
@@ -60,13 +61,21 @@ fn trot_stats(g: &[Vec<f64>], weight_n: f64) -> ([f64; 2], [f64; 2], [f64; 4]) {
     (diag, lat, stance)
 }
 
+/// Largest minus smallest of the four stance fractions.
+fn spread(stance: &[f64; 4]) -> f64 {
+    let (lo, hi) = stance.iter().fold((f64::MAX, f64::MIN), |(a, b), s| (a.min(*s), b.max(*s)));
+    hi - lo
+}
+
 fn grf_columns(ds: &Dataset) -> Vec<Vec<f64>> {
     (0..4).map(|l| ds.grf.column(l).to_vec()).collect()
 }
 
 fn assert_trot(name: &str, g: &[Vec<f64>], weight_n: f64) {
     let (diag, lat, stance) = trot_stats(g, weight_n);
-    assert!(diag.iter().all(|r| *r > 0.5), "{name}: diagonal GRF correlations {diag:?}");
+    // in phase (> 0.45: the lowest on the committed datasets is FR–HL of realistic_uphill_run1,
+    // 0.49, under the command schedule with support centring)
+    assert!(diag.iter().all(|r| *r > 0.45), "{name}: diagonal GRF correlations {diag:?}");
     assert!(lat.iter().all(|r| *r < 0.0), "{name}: lateral GRF correlations {lat:?}");
     assert!(stance.iter().all(|s| (0.35..=0.85).contains(s)), "{name}: stance fractions {stance:?}");
 }
@@ -110,6 +119,8 @@ fn upright_walking_trot_and_balance_on_flat_ground() {
         assert!((h0 - 0.03..=h0 + 0.02).contains(&p[2]), "trunk height {} outside [{}, {}]", p[2], h0 - 0.03, h0 + 0.02);
     }
     assert_trot("flat", &grf_columns(ds), d.mass_kg * d.gravity);
+    let (_, _, stance) = trot_stats(&grf_columns(ds), d.mass_kg * d.gravity);
+    assert!(spread(&stance) < 0.1, "flat: stance fractions {stance:?}");
     assert_balance("flat", ds, d.mass_kg * d.gravity);
     let tmax = ds.torques.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let limit = cfg.params.servo.read_torque(cfg.params.servo.current_limit_a);
@@ -133,26 +144,31 @@ fn slopes_trot_like_flat_ground() {
         for k in 0..2 {
             assert!(diag[k] > fdiag[k] - 0.2, "{name}: diagonal correlation {} vs flat {}", diag[k], fdiag[k]);
         }
-        // Downhill: the four stance fractions within 0.1. Uphill (like flat ground) the hind
-        // feet stay on the ground ≈ 0.2 of a cycle longer than the front feet (docs/robot.md §5).
-        let (lo, hi) = stance.iter().fold((f64::MAX, f64::MIN), |(a, b), s| (a.min(*s), b.max(*s)));
-        let spread = if downhill { 0.1 } else { 0.3 };
-        assert!(hi - lo < spread, "{name}: stance fractions {stance:?}");
+        // The four stance fractions within 0.1 of each other (the support-centring trim,
+        // docs/robot.md §5; without it the hind feet stayed loaded ≈ 0.2 of a cycle longer).
+        assert!(spread(&stance) < 0.1, "{name}: stance fractions {stance:?}");
         let n = ds.len();
         let front: f64 = (0..n).map(|i| ds.grf[[i, 0]] + ds.grf[[i, 2]]).sum();
         let hind: f64 = (0..n).map(|i| ds.grf[[i, 1]] + ds.grf[[i, 3]]).sum();
-        assert!(if downhill { front > hind } else { hind > front }, "{name}: the downhill legs carry more ({front} vs {hind})");
+        // Support centring leans the support pattern under the COM until the trunk's mean pitch
+        // is the ground's: neither pair carries the robot alone.
+        let share = front / (front + hind);
+        assert!((0.35..0.65).contains(&share), "{name}: the front legs carry {share} of the weight");
+        let rel: f64 = d.trunk_rpy.iter().map(|r| r[1] + cfg.terrain.radians()).sum::<f64>() / d.trunk_rpy.len() as f64;
+        assert!(rel.abs() < 1f64.to_radians(), "{name}: mean trunk pitch {}° from the ground's", rel.to_degrees());
     }
 }
 
 #[test]
-#[ignore = "open defect: at rest with the servo model, hip1/hip2 gear torques disagree with the statics of the measured foot forces (up to 1 N·m, HL hip2); run with --ignored"]
 fn standing_still_grfs_balance_and_torques_match_statics() {
     for terrain in [Terrain::Flat, Terrain::DOWNHILL] {
         let (cfg, ds, d) = standing(terrain);
         let g = d.gravity;
         let total: f64 = ds.grf.row(ds.len() - 1).sum();
         assert!((total / (d.mass_kg * g) - 1.0).abs() < 0.03, "{terrain:?}: ΣGRF {total} vs m·g");
+        // At rest the ground's forces on the four feet balance the weight horizontally too.
+        let horizontal = (0..2).map(|k| d.snapshot.iter().map(|s| s.foot_force[k]).sum::<f64>().abs()).fold(0.0, f64::max);
+        assert!(horizontal < 0.03 * d.mass_kg * g, "{terrain:?}: horizontal foot forces sum to {horizontal} N");
         let servo = &cfg.params.servo;
         let m = servo.motor();
         // A motor at rest delivers η·K_m·i = τ_joint + f with |f| ≤ τ_c (stiction): the
@@ -160,6 +176,8 @@ fn standing_still_grfs_balance_and_torques_match_statics() {
         let band = servo.coulomb_friction_nm + m.efficiency * m.km * servo.current_unit_a + 0.02;
         for (l, s) in d.snapshot.iter().enumerate() {
             for j in 0..3 {
+                // Statics of the distal chain (links j…2 and the foot) about joint j: the
+                // free revolute joint carries torque about its axis only through the gear.
                 let p = s.joint_point[j];
                 let mut mo = cross(sub(s.contact_point, p), s.foot_force);
                 for i in j..3 {
@@ -168,11 +186,9 @@ fn standing_still_grfs_balance_and_torques_match_statics() {
                 }
                 let expected = -dot(s.joint_axis[j], mo);
                 let got = s.torque[j];
-                // 0.02 N·m + 5 %: the gear torque is read as the last sub-step's spring impulse × substeps.
-                if j == 0 {
-                    continue; // hip1 (abduction) at rest disagrees with statics by up to 0.2 N·m: open defect
-                }
-                let tol = 0.02 + 0.05 * expected.abs();
+                // Foot force and gear torque are both means over the last 50 ms window (a single
+                // step's contact impulse is not a static force, docs/robot.md §3).
+                let tol = 0.02 + 0.03 * expected.abs();
                 assert!((got - expected).abs() < tol, "{terrain:?} leg {l} joint {j}: joint torque {got} vs statics {expected}");
                 let from_current = m.efficiency * m.km * s.current[j];
                 assert!((from_current - expected).abs() <= band, "{terrain:?} leg {l} joint {j}: η·K_m·i = {from_current} vs statics {expected} (band {band})");
@@ -239,8 +255,18 @@ fn every_committed_dataset_balances_stays_upright_and_trots() {
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         let ds = csv::read_dataset(&path, 100).unwrap();
         let side = ds.sidecar.as_ref().unwrap_or_else(|| panic!("{name}: no sidecar"));
-        let mass = side["mass_kg"].as_f64().unwrap();
         let g = side["params"]["gravity_m_s2"].as_f64().unwrap();
+        // with payload steps the mass changes: balance against the run's mean mass, from the
+        // sidecar's conditions and seed (the same draw as the simulator's)
+        let cfg: SimConfig = serde_json::from_value(serde_json::json!({
+            "params": side["params"], "conditions": side["conditions"], "terrain": side["terrain"],
+            "samples": side["samples"], "seed": side["seed"], "sampling": side["sampling"],
+        }))
+        .unwrap_or_else(|e| panic!("{name}: sidecar does not describe a run: {e}"));
+        let c = &cfg.conditions;
+        let dist = Disturbances::draw(c.pushes.as_ref(), c.payload_steps.as_ref(), cfg.seed, cfg.params.warmup_s, cfg.duration_s());
+        let base = side["mass_kg"].as_f64().unwrap() - c.payload_kg;
+        let mass = (0..ds.len()).map(|k| base + dist.payload_at(cfg.params.warmup_s + (k + 1) as f64 * cfg.params.sample_period_s, c.payload_kg)).sum::<f64>() / ds.len() as f64;
         assert_eq!(side["link_ground_contact_steps"].as_u64(), Some(0), "{name}: a link touched the ground");
         let tilt = side["max_tilt_deg"].as_f64().unwrap_or_else(|| panic!("{name}: sidecar without max_tilt_deg"));
         assert!(tilt < 15.0, "{name}: trunk tilted {tilt}° from the ground's plane");
