@@ -3,12 +3,12 @@
 resbench, NEST 3.10 and Brian2 (C++ standalone), on the same exported networks. Optional, not
 part of CI. Run from the repository root after `cargo build --release`:
 
-    /work/venv-nest/bin/python scripts/peers/scaling.py \\
+    VENV/bin/python scripts/peers/scaling.py \\
         [--brian-python /path/to/venv-brian2/bin/python] [--sizes 30,100,300,1000,3000,10000] \\
         [--out /tmp/resbench-scaling] [--csv docs/perf/scaling.csv]
     target/release/resbench plot-scaling --csv docs/perf/scaling.csv --out docs/perf/scaling.svg
 
-Brian2 lives in its own venv (`python3 -m venv V && V/bin/pip install brian2 "numpy<2.3"`:
+VENV is a venv with nest-simulator 3.10 (`pip install nest-simulator`). Brian2 lives in its own venv (`python3 -m venv V && V/bin/pip install brian2 "numpy<2.3"`:
 brian2 2.9.0 does not import with NumPy 2.4, which lacks ndarray.ptp); its C++ standalone mode
 needs g++.
 
