@@ -3,7 +3,7 @@
 //! A table is built row-type first: [`Table::of`] takes the rows, and every column is a name and
 //! a function of one row, so a writer lists its columns once, in order:
 //!
-//! ```ignore
+//! ```text
 //! Table::of(&cells).text("model", |c| &c.model).int("seeds", |c| c.seeds as u64).write(path)?;
 //! ```
 
