@@ -1,35 +1,20 @@
-use std::path::PathBuf;
-
 use resbench::cpu_time::measure;
-use resbench::data::csv;
 use resbench::nest::export;
 use resbench::reservoir::lsm::{Lsm, LsmParams};
-use resbench::reservoir::{params, Reservoir};
+use resbench::reservoir::Reservoir;
+
+use crate::model_args::ExportArgs;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Dataset CSV; its first N torque samples are the patterns.
-    #[arg(long)]
-    dataset: PathBuf,
-    /// Number of patterns N.
-    #[arg(long, default_value_t = 5000)]
-    patterns: usize,
-    /// Master seed (network and noise, as `resbench run --model lsm --seed S`).
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// LSM hyperparameter, repeatable: --set n_exc=14.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    sets: Vec<String>,
-    /// Output directory (fixture format, for scripts/peers/nest_lsm.py and `resbench replay`).
-    #[arg(long)]
-    out: PathBuf,
+    #[command(flatten)]
+    export: ExportArgs,
 }
 
 /// Export, then time resbench's own run of the same network (simulation only, CPU seconds).
 pub fn main(a: Args) -> resbench::Result<()> {
-    let ds = csv::read_dataset(&a.dataset, 2)?;
-    let inputs = export::encode_head(&ds, a.patterns)?;
-    let p: LsmParams = params::from_map("lsm", &params::parse_sets(&a.sets)?)?;
+    let a = a.export;
+    let (p, inputs): (LsmParams, _) = a.load("lsm")?;
     let lsm = Lsm::new(p, a.seed)?;
     let ex = export::export(&lsm, inputs.view(), &a.out)?;
     println!(

@@ -45,3 +45,34 @@ pub struct FitArgs {
     #[arg(long, default_value_t = Ridge::default().ridge, allow_negative_numbers = true)]
     pub ridge: f64,
 }
+
+/// What `export-lsm` and `export-lif` share: the network of a seed and the first N samples of a
+/// dataset, written as a NEST network directory.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ExportArgs {
+    /// Dataset CSV; its first N torque samples are the inputs (patterns).
+    #[arg(long)]
+    pub dataset: PathBuf,
+    /// Number of samples (patterns) N.
+    #[arg(long, default_value_t = 5000)]
+    pub patterns: usize,
+    /// Master seed (network, noise and input draws; as `resbench run --seed S`).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Model hyperparameter, repeatable: --set n_exc=14 (lsm), --set lambda=4 (maass).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Output directory (fixture format, for scripts/peers/nest_lsm.py or nest_lif.py and
+    /// `resbench replay`).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+impl ExportArgs {
+    /// The model's parameters (validated by `kind`) and the encoded first N samples.
+    pub fn load<P: serde::de::DeserializeOwned>(&self, kind: &str) -> resbench::Result<(P, ndarray::Array2<f64>)> {
+        let ds = resbench::data::csv::read_dataset(&self.dataset, 2)?;
+        let inputs = resbench::nest::export::encode_head(&ds, self.patterns)?;
+        Ok((params::from_map(kind, &params::parse_sets(&self.sets)?)?, inputs))
+    }
+}
