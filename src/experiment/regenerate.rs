@@ -42,13 +42,17 @@ pub fn recorded_config(csv: &Path) -> Result<SimConfig> {
     Ok(cfg)
 }
 
-/// Regenerate every dataset of `config` (a progress bar per dataset).
+/// Regenerate every dataset of `config`: the tables' datasets, the held-out test sets and the
+/// frontier's datasets, each file once (a progress bar per dataset).
 pub fn regenerate_datasets(config: &Config) -> Result<()> {
     // check every sidecar first, so nothing is overwritten when one of them is unusable
     let mut seen = std::collections::HashSet::new();
+    let frontier = config.frontier.iter().flat_map(|f| f.datasets.iter());
     let plans: Vec<_> = config
         .datasets
         .iter()
+        .chain(&config.held_out)
+        .chain(frontier)
         .filter(|d| seen.insert(d.path.clone()))
         .map(|d| recorded_config(&d.path).map(|c| (d, c)))
         .collect::<Result<_>>()?;
