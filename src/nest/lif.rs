@@ -42,8 +42,7 @@ use crate::snn::sim::Observer;
 use crate::snn::time::{delay_steps, ms_to_steps, H};
 use crate::snn::tsodyks::Tsodyks;
 
-/// Tolerance on states.
-pub const STATE_TOL: f64 = 1e-12;
+pub use super::replay::STATE_TOL;
 
 /// V_m is recorded for this long (ms) from the start (meta.json `vm_ms`).
 pub const VM_MS: f64 = 10.0;

@@ -105,7 +105,6 @@ pub struct Case {
     /// τ (ms).
     pub tau: f64,
     n_enc: usize,
-    n_exc: usize,
 }
 
 fn meta_f64(meta: &serde_json::Value, path: &[&str], file: &Path) -> Result<f64> {
@@ -235,7 +234,7 @@ impl Case {
         let interval = ms_to_steps(interval_ms) as u64;
         let window = ms_to_steps(window_ms) as u64;
         let readout = (n_enc..n_enc + n_exc).collect();
-        Ok(Case { dir: dir.to_path_buf(), net, gens, noise, n_steps, readout, first_readout, interval, n_patterns, window, tau, n_enc, n_exc })
+        Ok(Case { dir: dir.to_path_buf(), net, gens, noise, n_steps, readout, first_readout, interval, n_patterns, window, tau, n_enc })
     }
 
     /// Run the case and compare with the NEST outputs in its directory.
@@ -326,7 +325,6 @@ impl Case {
             t += 1;
         }
         rep.n_enc = self.n_enc;
-        rep.n_exc = self.n_exc;
         Ok(rep)
     }
 }
@@ -396,7 +394,6 @@ pub struct Report {
     /// Synapses whose u, x, y are bit-equal.
     pub synapses_matched: usize,
     n_enc: usize,
-    n_exc: usize,
 }
 
 impl Report {
@@ -414,7 +411,7 @@ impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "spikes:          {} of {} match (NEST {}, ours {})", self.spikes_matched, self.spikes_expected, self.spikes_expected, self.spikes_got)?;
         if let Some((i, s, j, t)) = self.first_spike_mismatch {
-            writeln!(f, "  first difference: NEST neuron {i} at step {s}, ours neuron {j} at step {t} (enc 0..{}, E from {})", self.n_enc, self.n_enc, )?;
+            writeln!(f, "  first difference: NEST neuron {i} at step {s}, ours neuron {j} at step {t} (enc 0..{}, E from {})", self.n_enc, self.n_enc)?;
         }
         if self.vm_skipped {
             writeln!(f, "V_m/U_m samples: skipped (no vm_first50ms.csv in the directory)")?;
@@ -424,7 +421,6 @@ impl fmt::Display for Report {
         writeln!(f, "states:          {} of {} within {:e} (max |diff| {:.3e}; window-sum and last-spike)", self.states_matched, self.states, STATE_TOL, self.max_state_err)?;
         writeln!(f, "final synapses:  {} of {} tsodyks (u, x, y) bit-equal", self.synapses_matched, self.synapses)?;
         write!(f, "{}", if self.all_match() { "ALL MATCH" } else { "MISMATCH" })?;
-        let _ = self.n_exc;
         Ok(())
     }
 }
