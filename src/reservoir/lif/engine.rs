@@ -130,7 +130,7 @@ impl<'a> Engine<'a> {
                 self.currents.apply(m, &mut self.cur);
             }
             if pass::step_all(self.simd, &p, &self.consts, &mut self.st, &self.cur, self.ring_ex.row_mut(m), self.ring_in.row_mut(m)) {
-                self.fired.extend(self.st.fired.iter().enumerate().filter(|(_, &f)| f != 0).map(|(i, _)| i as u32));
+                pass::push_fired(&self.st.fired, &mut self.fired);
             }
             if !self.fired.is_empty() {
                 let stamp = m + 1;
