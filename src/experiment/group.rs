@@ -6,8 +6,14 @@
 //!    seed), dataset, scenario and split, hence the same inputs and the same states
 //!    (`run_trial` step 3 does not see the ridge): the reservoir runs once and each trial fits
 //!    its own readout on those states.
-//! 2. **Runs of one kind in one pass.** Up to [`BATCH`] distinct runs of the same kind go to
-//!    [`run_all`] together, which uses the kind's one-pass path ([`Reservoir::run_batch`], e.g.
+//! 2. **One prefix per model.** Runs that differ only in their scenario (a seed's test-time
+//!    sensor faults) have the same model and dataset, and their inputs agree up to the first
+//!    faulted sample: they form one pass, and [`run_shared`] simulates the shared prefix once
+//!    ([`crate::reservoir::Reservoir::run_forked`]; the paper's faults start at the first test
+//!    sample, so 80 % of each fault run is shared). The plan lists a seed's fault scenarios
+//!    together so that they meet in one chunk.
+//! 3. **Runs of one kind in one pass** (with `RESBENCH_BATCH` > 1, instead of 2). Up to
+//!    [`BATCH`] distinct runs of the same kind go to [`run_all`] together, which uses the kind's one-pass path ([`Reservoir::run_batch`], e.g.
 //!    the LSM's lockstep engine) when it has one. Every run's states are bit for bit its single
 //!    run's, so `results.csv` is the same whatever the grouping (`tests/batch.rs`,
 //!    `tests/determinism.rs`).
@@ -22,7 +28,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::reservoir::{run_all, Kinds};
+use crate::reservoir::{run_all, run_shared, Kinds};
 use crate::results::{canonical_params, REFERENCE_KIND};
 
 use super::plan::{Terrain, Trial};
@@ -53,13 +59,19 @@ pub fn batch_size() -> Result<usize> {
 
 /// What makes two trials' reservoir runs identical: everything of the key but the ridge.
 fn run_identity(t: &Trial) -> String {
+    format!("{}|{}", model_identity(t), t.scenario_name())
+}
+
+/// What makes two trials' models and datasets identical: everything of the key but the ridge
+/// and the scenario. Runs of one model identity differ only in their faults, so their inputs
+/// agree up to the first faulted sample and [`run_shared`] simulates that prefix once.
+fn model_identity(t: &Trial) -> String {
     let s = &t.split;
     format!(
-        "{}|{}|{}|{}|{}|{}-{}-{}",
+        "{}|{}|{}|{}|{}-{}-{}",
         t.model.kind,
         canonical_params(&t.model.params),
         t.terrain,
-        t.scenario_name(),
         t.seed,
         s.train.end,
         s.val.end,
@@ -87,8 +99,16 @@ pub fn execute_chunk(chunk: &[&Trial], kinds: &Kinds, terrains: &[Terrain], done
     };
     let mut passes: Vec<Vec<usize>> = vec![];
     for (r, (_, members)) in runs.iter().enumerate() {
-        let kind = &chunk[members[0]].model.kind;
-        match passes.iter_mut().find(|p| p.len() < batch && chunk[runs[p[0]].1[0]].model.kind == *kind) {
+        let t = chunk[members[0]];
+        let joins = |p: &Vec<usize>| {
+            let first = chunk[runs[p[0]].1[0]];
+            if batch == 1 {
+                t.model.kind != REFERENCE_KIND && model_identity(first) == model_identity(t)
+            } else {
+                p.len() < batch && first.model.kind == t.model.kind
+            }
+        };
+        match passes.iter_mut().find(|p| joins(p)) {
             Some(p) => p.push(r),
             None => passes.push(vec![r]),
         }
@@ -133,7 +153,13 @@ fn execute_pass(chunk: &[&Trial], runs: &[&[usize]], kinds: &Kinds, terrains: &[
         }
     }
     let group: Vec<_> = ready.iter().map(|(_, (m, _, x))| (m.as_ref(), x.view())).collect();
-    let ran = run_all(&group);
+    let shared = ready.len() > 1 && ready.windows(2).all(|w| model_identity(chunk[w[0].0[0]]) == model_identity(chunk[w[1].0[0]]));
+    let ran = if shared {
+        let inputs: Vec<_> = group.iter().map(|(_, x)| *x).collect();
+        run_shared(group[0].0, &inputs)
+    } else {
+        run_all(&group)
+    };
     let trials: usize = ready.iter().map(|(members, _)| members.len()).sum();
     let run_s = start.elapsed().as_secs_f64() / trials.max(1) as f64;
     for ((members, (model, spec, _)), run) in ready.iter().zip(ran) {

@@ -3,7 +3,8 @@
 //! scenario, seed, readout ridge and split, so a rerun recognises what is already done, and two
 //! stages that ask for the same trial (a grid cell and a ridge candidate) share it.
 //!
-//! Plan order is the order of `models` × terrains × scenarios × seeds in the config; the runner
+//! Plan order is the order of `models` × terrains × scenarios × seeds in the config (the fault
+//! scenarios seed by seed); the runner
 //! appends results in this order whatever the thread count.
 
 use std::path::Path;
@@ -216,7 +217,7 @@ pub fn terrain_index(terrains: &[Terrain], name: &str) -> usize {
 }
 
 /// The test-set trials of the selected models: every terrain clean, then the fault scenarios on
-/// the fault terrain (not for `scenarios.clean_only` models), each over every seed. The figure model at the figure seed writes traces of
+/// the fault terrain (not for `scenarios.clean_only` models), every scenario of a seed, seed by seed. The figure model at the figure seed writes traces of
 /// its clean runs and of the window scenario.
 pub fn final_trials(config: &Config, terrains: &[Terrain], models: &[ModelRun]) -> Result<Vec<Trial>> {
     let fig_model = config.figure_model();
@@ -238,8 +239,10 @@ pub fn final_trials(config: &Config, terrains: &[Terrain], models: &[ModelRun]) 
             continue;
         }
         let sp = split(config, terrains[fault_t].data.len(), false)?;
-        for s in &scen {
-            for seed in config.seeds() {
+        // seed-major: a seed's scenarios meet in one runner chunk and share their clean prefix
+        // (`group.rs`)
+        for seed in config.seeds() {
+            for s in &scen {
                 let tr = traced(seed, &terrains[fault_t].name, s, matches!(s, Scenario::Window(..)));
                 let fa = config.scenarios.fault_aware_training;
                 out.push(trial(m, terrains, fault_t, s.clone(), fa, seed, sp.clone(), tr));

@@ -121,6 +121,15 @@ pub trait Reservoir: Send + Sync {
     fn run_batch(&self, _group: &[(&dyn Reservoir, ArrayView2<f64>)]) -> Option<Result<Vec<Run>>> {
         None
     }
+    /// Runs over several input sequences of one length that may agree on their first rows, as a
+    /// clean test run and its test-time sensor faults do: each result is bit for bit [`run`] of
+    /// its inputs, states and counts. A model that can share the common prefix simulates it
+    /// once; `None` (the default): it cannot, and the caller runs each ([`run_shared`]).
+    ///
+    /// [`run`]: Reservoir::run
+    fn run_forked(&self, _inputs: &[ArrayView2<f64>]) -> Option<Result<Vec<Run>>> {
+        None
+    }
     /// For spiking models: where each neuron's synaptic input came from during a run on
     /// `inputs` (see [`input_shares`]). `None` (the default) for models without synapses.
     fn input_shares(&self, _inputs: ArrayView2<f64>) -> Result<Option<InputShares>> {
@@ -156,6 +165,19 @@ pub trait Reservoir: Send + Sync {
             "a model that implements `Reservoir::start` (streaming, one sample at a time)",
         ))
     }
+}
+
+/// Runs of `model` over each of `inputs` ([`Reservoir::run_forked`] where the model has it and
+/// it succeeds; otherwise one [`Reservoir::run`] each, so that each reports its own error).
+pub fn run_shared(model: &dyn Reservoir, inputs: &[ArrayView2<f64>]) -> Vec<Result<Run>> {
+    if inputs.len() > 1 {
+        if let Some(Ok(runs)) = model.run_forked(inputs) {
+            if runs.len() == inputs.len() {
+                return runs.into_iter().map(Ok).collect();
+            }
+        }
+    }
+    inputs.iter().map(|x| model.run(*x)).collect()
 }
 
 /// Check an input matrix against a reservoir's input dimension.

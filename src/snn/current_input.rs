@@ -136,6 +136,25 @@ impl<'a> CurrentInput<'a> {
         CurrentInput { conns, source, amp: vec![0.0; conns.len()], by_target: order, group, heap, next: u64::MAX }
     }
 
+    /// This input continued on the generators `gens` instead of its own: valid for a run forked
+    /// before [`first_divergence`] of the two lists, where both have applied the same changes.
+    /// The applied amplitudes and each connection's position are kept; the pending changes are
+    /// read from `gens`. `None` for a fed input or a list without one of the generators.
+    pub fn rebind(&self, gens: &'a [StepCurrent]) -> Option<CurrentInput<'a>> {
+        let Source::Fixed { next_j, .. } = &self.source else {
+            return None;
+        };
+        let mut heap = BinaryHeap::with_capacity(self.conns.len() + 1);
+        for (c, cc) in self.conns.iter().enumerate() {
+            if let Some(&s) = gens.get(cc.gen as usize)?.stamps().get(next_j[c]) {
+                heap.push(Reverse((s + cc.delay as u64, c as u32)));
+            }
+        }
+        let next = heap.peek().map_or(u64::MAX, |r| r.0 .0);
+        let source = Source::Fixed { gens, next_j: next_j.clone() };
+        Some(CurrentInput { conns: self.conns, source, amp: self.amp.clone(), by_target: self.by_target.clone(), group: self.group.clone(), heap, next })
+    }
+
     /// Apply every change of step `m` (call when `m == self.next`, before the neuron update).
     pub fn apply(&mut self, m: u64, cur: &mut [f64]) {
         while let Some(&Reverse((s, c))) = self.heap.peek() {
@@ -175,6 +194,35 @@ impl<'a> CurrentInput<'a> {
     }
 }
 
+/// The first step in which the currents of generator lists `a` and `b` may differ on the
+/// connections `conns`: per generator, the first change (stamp and value) the two lists do not
+/// share takes effect at its stamp + D on each connection of the generator; the earliest of
+/// these. `u64::MAX` if the lists agree on every connected generator. Up to that step a run on
+/// `a` and a run on `b` do the same operations.
+pub fn first_divergence(conns: &[CurrentConn], a: &[StepCurrent], b: &[StepCurrent]) -> u64 {
+    let first_change = |g: usize| -> Option<u64> {
+        match (a.get(g), b.get(g)) {
+            (Some(x), Some(y)) => {
+                let n = x.len().min(y.len());
+                let j = (0..n).find(|&j| x.stamps()[j] != y.stamps()[j] || x.values()[j].to_bits() != y.values()[j].to_bits()).unwrap_or(n);
+                match (x.stamps().get(j), y.stamps().get(j)) {
+                    (Some(&p), Some(&q)) => Some(p.min(q)),
+                    (Some(&p), None) | (None, Some(&p)) => Some(p),
+                    (None, None) => None,
+                }
+            }
+            (Some(x), None) | (None, Some(x)) => x.stamps().first().copied(),
+            (None, None) => None,
+        }
+    };
+    let firsts: Vec<Option<u64>> = (0..a.len().max(b.len())).map(first_change).collect();
+    conns
+        .iter()
+        .filter_map(|c| firsts.get(c.gen as usize).copied().flatten().map(|s| s + c.delay as u64))
+        .min()
+        .unwrap_or(u64::MAX)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,6 +247,53 @@ mod tests {
             row.fill(0.0);
         }
         out
+    }
+
+    #[test]
+    fn a_rebound_input_is_the_other_list_from_the_first_divergence_on() {
+        let conns = vec![
+            CurrentConn { gen: 0, target: 0, delay: 3, w: 1.0 },
+            CurrentConn { gen: 1, target: 1, delay: 2, w: 0.5 },
+            CurrentConn { gen: 1, target: 0, delay: 6, w: -1.5 },
+        ];
+        let sc = |s: Vec<u64>, v: Vec<f64>| StepCurrent::from_stamps(s, v).unwrap();
+        let a = vec![sc(vec![1, 10, 20], vec![1.0, 2.0, 3.0]), sc(vec![4, 12], vec![5.0, 6.0])];
+        // identical lists never diverge
+        assert_eq!(first_divergence(&conns, &a, &a.clone()), u64::MAX);
+        // generator 1's second change differs in value: it takes effect at 12 + 2 (the smaller delay)
+        let b = vec![a[0].clone(), sc(vec![4, 12], vec![5.0, -6.0])];
+        assert_eq!(first_divergence(&conns, &a, &b), 14);
+        // generator 0's last change moves earlier, from 20 to 15: 15 + 3
+        let c = vec![sc(vec![1, 10, 15], vec![1.0, 2.0, 3.0]), a[1].clone()];
+        assert_eq!(first_divergence(&conns, &a, &c), 18);
+        // a missing change counts from the change the other list has: 20 + 3
+        let d = vec![sc(vec![1, 10], vec![1.0, 2.0]), a[1].clone()];
+        assert_eq!(first_divergence(&conns, &a, &d), 23);
+        // -0.0 and 0.0 are different bits, so a change between them diverges (conservative)
+        let e = vec![sc(vec![1], vec![0.0]), a[1].clone()];
+        let f = vec![sc(vec![1], vec![-0.0]), a[1].clone()];
+        assert_eq!(first_divergence(&conns, &e, &f), 4);
+
+        // Run on `a` up to the divergence with `b`, rebind to `b`: every step's currents are the
+        // per-step reference of `b` (before the fork they equal `a`'s, after it they are `b`'s).
+        let n = 2;
+        let want = per_step_reference(&conns, &b, n, 40);
+        let fork = first_divergence(&conns, &a, &b);
+        let mut ci = CurrentInput::new(&conns, &a);
+        let mut cur = vec![0.0; n];
+        for (m, w) in want.iter().enumerate() {
+            let m = m as u64;
+            if m == fork {
+                ci = ci.rebind(&b).expect("a fixed input rebinds");
+            }
+            if m == ci.next {
+                ci.apply(m, &mut cur);
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&cur), bits(w), "step {m}");
+        }
+        assert_ne!(per_step_reference(&conns, &a, n, 40), want, "the lists differ: the test compares something");
+        assert!(CurrentInput::fed(&conns, 2, 1).rebind(&b).is_none(), "a fed input has no list to rebind");
     }
 
     #[test]

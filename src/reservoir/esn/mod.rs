@@ -254,6 +254,36 @@ impl Reservoir for Esn {
     fn run(&self, inputs: ArrayView2<f64>) -> Result<Run> {
         self.run_from(inputs, ndarray::Array1::zeros(self.units).view())
     }
+    /// The first input run in full; each other one from the state before its first row that
+    /// differs (the same update on the same state: the same bits).
+    fn run_forked(&self, inputs: &[ArrayView2<f64>]) -> Option<Result<Vec<Run>>> {
+        let first = *inputs.first()?;
+        let n = first.nrows();
+        if inputs.iter().any(|x| x.nrows() != n || x.ncols() != first.ncols()) {
+            return None;
+        }
+        let base = match self.run(first) {
+            Ok(r) => r,
+            Err(e) => return Some(Err(e)),
+        };
+        let mut runs = vec![base.clone()];
+        for x in &inputs[1..] {
+            let r = (0..n).find(|&t| x.row(t).iter().zip(first.row(t).iter()).any(|(a, b)| a.to_bits() != b.to_bits())).unwrap_or(n);
+            if r == n {
+                runs.push(base.clone());
+                continue;
+            }
+            let x0 = if r == 0 { ndarray::Array1::zeros(self.units) } else { base.states.slice(ndarray::s![r - 1, ..self.units]).to_owned() };
+            let tail = match self.run_from(x.slice(ndarray::s![r.., ..]), x0.view()) {
+                Ok(t) => t,
+                Err(e) => return Some(Err(e)),
+            };
+            let mut states = base.states.clone();
+            states.slice_mut(ndarray::s![r.., ..]).assign(&tail.states);
+            runs.push(Run { states, ops: base.ops });
+        }
+        Some(Ok(runs))
+    }
     fn start(&self) -> Result<Box<dyn Stepper + '_>> {
         let mut aug = vec![0.0; 1 + self.inputs];
         aug[0] = 1.0;

@@ -27,6 +27,7 @@
 
 pub mod build;
 pub mod engine;
+mod fork;
 pub mod neuron;
 pub mod params;
 pub mod pass;
@@ -323,6 +324,14 @@ impl Reservoir for Lif {
             .collect();
         let n_exc = self.net.n - self.params.n_inh();
         Ok(Some(SpikeTrace::new(spikes_ms, n_exc, readout_ms, p.state_tau_ms, p.state_window_ms)))
+    }
+    /// Current input: the shared prefix simulated once (file `fork.rs`); Poisson input: `None`.
+    fn run_forked(&self, inputs: &[ArrayView2<f64>]) -> Option<Result<Vec<Run>>> {
+        let n = inputs.first()?.nrows();
+        if self.net.spike_input || inputs.iter().any(|x| x.nrows() != n) {
+            return None;
+        }
+        Some(self.run_forked_currents(inputs))
     }
     fn input_shares(&self, inputs: ArrayView2<f64>) -> Result<Option<crate::reservoir::InputShares>> {
         self.input_shares_of(inputs).map(Some)

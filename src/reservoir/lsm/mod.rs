@@ -56,6 +56,7 @@ use crate::snn::liquid_state::LiquidState;
 use crate::snn::network::Network;
 use crate::snn::poisson::Poisson;
 use crate::simd::Simd;
+use crate::snn::fork::simulate_forked;
 use crate::snn::sim::{simulate_on, Observer, SpikeRecorder, Stats};
 use crate::snn::time::{ms_to_steps, stamp_ms, H};
 use stimulus::protocol_generators;
@@ -198,6 +199,20 @@ impl Lsm {
         Ok((obs.0, out.stats, n_steps))
     }
 
+    /// [`Reservoir::run_forked`] on inputs of one length.
+    fn run_forked_same_length(&self, inputs: &[ArrayView2<f64>]) -> Result<Vec<Run>> {
+        let mut gens = Vec::with_capacity(inputs.len());
+        let mut first = None;
+        for x in inputs {
+            let p = self.prepare(*x)?;
+            gens.push(p.gens);
+            first.get_or_insert((p.n_steps, p.state, p.noise));
+        }
+        let (n_steps, state, noise) = first.expect("at least one input");
+        let runs = simulate_forked(self.simd, &self.net, n_steps, &gens, &noise, &state)?;
+        runs.into_iter().map(|(out, state)| self.to_run(inputs[0].nrows(), &state, out.stats)).collect()
+    }
+
     /// The [`Run`] of a finished simulation.
     fn to_run(&self, n: usize, state: &LiquidState, st: Stats) -> Result<Run> {
         Ok(Run {
@@ -313,6 +328,14 @@ impl Reservoir for Lsm {
     /// LSM or they are on different SIMD levels.
     fn run_batch(&self, group: &[(&dyn Reservoir, ArrayView2<f64>)]) -> Option<Result<Vec<Run>>> {
         batch::run_group(group)
+    }
+    /// The shared prefix of the inputs simulated once (`crate::snn::fork`).
+    fn run_forked(&self, inputs: &[ArrayView2<f64>]) -> Option<Result<Vec<Run>>> {
+        let n = inputs.first()?.nrows();
+        if inputs.iter().any(|x| x.nrows() != n) {
+            return None;
+        }
+        Some(self.run_forked_same_length(inputs))
     }
     fn input_shares(&self, inputs: ArrayView2<f64>) -> Result<Option<InputShares>> {
         self.input_shares_with_count(inputs).map(|r| Some(r.0))

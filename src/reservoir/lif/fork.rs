@@ -1,0 +1,72 @@
+//! Shared-prefix runs of the liquid with current input ([`crate::reservoir::Reservoir::run_forked`]):
+//! the inputs' step current generators agree up to [`first_divergence`], so the engine runs that
+//! prefix once and each input goes on from a clone of it with its own generators
+//! ([`CurrentInput::rebind`]); the engine advanced in pieces does exactly the operations of the
+//! uncut run, so every run is bit for bit [`Lif::simulate_with`]'s. Poisson input has no shared
+//! path (its spike draws follow the inputs sample by sample): `run_forked` returns `None`.
+
+use ndarray::{Array2, ArrayView2};
+use rayon::prelude::*;
+
+use super::engine::Engine;
+use super::params::LifState;
+use super::{generators, Lif, VmSampler};
+use crate::error::{Error, Result};
+use crate::reservoir::{Ops, Run};
+use crate::snn::current_input::{first_divergence, CurrentInput};
+use crate::snn::liquid_state::LiquidState;
+use crate::snn::sim::Observer;
+use crate::snn::step_current::StepCurrent;
+use crate::snn::time::ms_to_steps;
+
+impl Lif {
+    /// Runs over `inputs` (current input, one length) sharing their common prefix.
+    pub(super) fn run_forked_currents(&self, inputs: &[ArrayView2<f64>]) -> Result<Vec<Run>> {
+        let n = inputs[0].nrows();
+        let (on, iv, first) = self.grid();
+        let mut gens = Vec::with_capacity(inputs.len());
+        for x in inputs {
+            self.check(*x)?;
+            gens.push(generators(*x, self.net.n_in, on, iv)?);
+        }
+        let n_steps = self.steps_for(n);
+        let md = self.net.min_delay.max(1);
+        let last_slice = ((n_steps.max(1) - 1) / md) * md;
+        let fork = gens[1..].iter().map(|g| first_divergence(&self.net.currents, &gens[0], g)).min().unwrap_or(u64::MAX).min(n_steps);
+        let engine = Engine::new(&self.net, CurrentInput::new(&self.net.currents, &gens[0]), last_slice, self.simd);
+        let p = &self.params;
+        match p.state {
+            LifState::Filtered => {
+                let window = ms_to_steps(p.state_window_ms) as u64;
+                let obs = LiquidState::new(&self.readout, self.net.n, first, iv, n, window, p.state_tau_ms);
+                self.continue_each(engine, obs, fork, n_steps, &gens, n, |o| o.window_sum)
+            }
+            LifState::Vm => self.continue_each(engine, VmSampler::new(&self.readout, first, iv, n, true), fork, n_steps, &gens, n, |o| o.rows),
+        }
+    }
+
+    /// Advance `engine` with `obs` to step `fork`, then each of `gens` from a clone to `n_steps`.
+    #[allow(clippy::too_many_arguments)]
+    fn continue_each<O: Observer + Clone + Send + Sync>(
+        &self,
+        mut engine: Engine<'_>,
+        mut obs: O,
+        fork: u64,
+        n_steps: u64,
+        gens: &[Vec<StepCurrent>],
+        n: usize,
+        states: impl Fn(O) -> Vec<f64> + Sync,
+    ) -> Result<Vec<Run>> {
+        engine.advance(fork, &mut obs);
+        gens.par_iter()
+            .map(|g| {
+                let (mut e, mut o) = (engine.clone(), obs.clone());
+                let currents = e.currents_mut().rebind(g).ok_or_else(|| Error::numerical("lif fork", "the run's currents cannot be rebound"))?;
+                *e.currents_mut() = currents;
+                e.advance(n_steps, &mut o);
+                let states = Array2::from_shape_vec((n, self.net.n), states(o)).map_err(|err| Error::numerical("lif states", err.to_string()))?;
+                Ok(Run { states, ops: Ops { synaptic_events: e.events, neuron_updates: self.net.n as u64 * n_steps, multiply_adds: 0 } })
+            })
+            .collect()
+    }
+}
