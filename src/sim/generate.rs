@@ -95,7 +95,7 @@ impl SimConfig {
 }
 
 /// One joint's angle q, speed q̇ and world axis.
-fn joint_state(world: &PhysicsWorld, h: ImpulseJointHandle) -> (f64, f64, Vec3) {
+pub fn joint_state(world: &PhysicsWorld, h: ImpulseJointHandle) -> (f64, f64, Vec3) {
     let Some(j) = world.impulse_joints.get(h) else { return (0.0, 0.0, Vec3::X) };
     let (b1, b2) = (&world.bodies[j.body1()], &world.bodies[j.body2()]);
     let r1 = *b1.rotation() * j.data.local_frame1.rotation;
@@ -110,7 +110,7 @@ fn joint_state(world: &PhysicsWorld, h: ImpulseJointHandle) -> (f64, f64, Vec3) 
 
 /// The gear torque rapier applied to the child of joint `h` in the last step, about +axis, N·m
 /// (the motor impulse is the last sub-step's, on body 1 about −axis).
-fn gear_torque(world: &PhysicsWorld, h: ImpulseJointHandle, p: &SimParams) -> f64 {
+pub fn gear_torque(world: &PhysicsWorld, h: ImpulseJointHandle, p: &SimParams) -> f64 {
     world.impulse_joints.get(h).map(|j| -(j.data.motors[JointAxis::AngX as usize].impulse as f64) * p.substeps as f64 / p.dt_s).unwrap_or(0.0)
 }
 
@@ -182,6 +182,7 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
     };
     let (x_range, half_width) = rough_extent(length);
     let mut window = Window::default();
+    let mut grf_sensor = sensors::GrfSensor::new(p.grf_sensor_cutoff_hz, p.dt_s);
     let mut contact_sum = [0.0f64; 4];
     let mut currents = [0.0f64; 12];
     let mut measured_q = [0.0f64; 12];
@@ -246,6 +247,8 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
                 servos[3 * leg + j].gear_torque = gear_torque(&world, *h, p);
             }
         }
+        // the foot force sensors run all the time, warm-up included
+        let grf_out = grf_sensor.step(&sensors::read_grf(&world, &robot, p.dt_s, p.substeps));
         if step <= warm_steps {
             continue;
         }
@@ -258,7 +261,7 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
                 *m += s.gear_torque / sps as f64;
             }
         }
-        window.push(&currents, &sensors::read_grf(&world, &robot, p.dt_s, p.substeps), &reads);
+        window.push(&currents, &grf_out, &reads);
         diag.recorded_steps += 1;
         if ground_contacts(&world, &robot, p.dt_s, &mut contact_sum) {
             diag.link_contact_steps += 1;

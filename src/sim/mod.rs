@@ -9,7 +9,7 @@
 //!        ▲ command                   servo models (P loop → PWM → DC motor → friction → backlash)
 //! commands (seeded schedule)              │ motor currents, contact forces
 //! conditions, disturbances                ▼
-//! (noise, pushes, payload, patches)  sensors (Present Current → τ̂ at bus instants; GRF_z; mean/instant)
+//! (noise, pushes, payload, patches)  sensors (Present Current → τ̂ at bus instants; GRF_z → sensor low-pass; mean/instant)
 //!                                         ▼
 //!                              generate(&SimConfig) ─► Dataset (+ command columns) + JSON sidecar
 //! ```

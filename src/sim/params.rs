@@ -69,6 +69,13 @@ pub struct SimParams {
     /// Damping ratio of the foot's contact spring (default 1.0: critically damped rubber,
     /// estimate; rapier's default is 10, which makes a touch-down a slow sink without impact).
     pub foot_contact_damping_ratio: f64,
+    /// Cutoff of the foot force sensors' first-order low-pass, f_c (default 15 Hz; 0 = no
+    /// filter, the raw per-step contact force; otherwise in [1, 1/(2·dt_s)]). 15 Hz is a
+    /// published filter setting of a foot-sized 3-axis force sensor (OptoForce OMD-20 on its
+    /// DAQ: 1.5, 5, 15, 50, 150 or 500 Hz at up to 1 kHz sampling; OptoForce DAQ user manual),
+    /// the lowest one that passes the band a 50 ms read can represent (≤ 10 Hz, −1.6 dB at
+    /// 10 Hz). The filter's first-order shape is an estimate. docs/robot.md §3, `sensors.rs`.
+    pub grf_sensor_cutoff_hz: f64,
 
     // ── gait (open-loop trot) ───────────────────────────────────────────────
     /// Trot frequency (default 1.9 Hz, period 526.3 ms: not a multiple of the sample period;
@@ -157,6 +164,7 @@ impl Default for SimParams {
             servo: ServoParams::default(),
             foot_contact_hz: 40.0,
             foot_contact_damping_ratio: 1.0,
+            grf_sensor_cutoff_hz: 15.0,
             gait_frequency_hz: 1.9,
             duty_factor: 0.5,
             swing_height_m: 0.015,
@@ -278,6 +286,16 @@ impl SimParams {
                 "a frequency whose period is not a whole multiple of sample_period_s (so successive cycles are sampled at different phases)",
             ));
         }
+        if self.grf_sensor_cutoff_hz != 0.0 {
+            let nyquist = 0.5 / self.dt_s;
+            if !(self.grf_sensor_cutoff_hz.is_finite() && (1.0..=nyquist).contains(&self.grf_sensor_cutoff_hz)) {
+                return Err(Error::param(
+                    "grf_sensor_cutoff_hz",
+                    self.grf_sensor_cutoff_hz,
+                    &format!("0 (no filter) or a frequency in [1, {nyquist}] Hz (up to half the physics step rate 1/dt_s)"),
+                ));
+            }
+        }
         validate::in_range("warmup_s", self.warmup_s, 2.0f64.max(self.stand_s + self.ramp_s), 1e4)?;
         Ok(())
     }
@@ -302,5 +320,13 @@ mod tests {
         assert!(e.contains("gait_frequency_hz"), "{e}");
         let p = SimParams { warmup_s: 1.0, ..SimParams::default() };
         assert!(p.validate().unwrap_err().to_string().contains("warmup_s"));
+        for bad in [0.5, 501.0, f64::NAN, -15.0] {
+            let p = SimParams { grf_sensor_cutoff_hz: bad, ..SimParams::default() };
+            let e = p.validate().unwrap_err().to_string();
+            assert!(e.contains("grf_sensor_cutoff_hz") && e.contains("500"), "{bad}: {e}");
+        }
+        for ok in [0.0, 1.0, 500.0] {
+            SimParams { grf_sensor_cutoff_hz: ok, ..SimParams::default() }.validate().unwrap();
+        }
     }
 }

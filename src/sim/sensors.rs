@@ -16,8 +16,20 @@
 //!   too; contact recycling is off so that these are fresh every step. On flat ground friction has no
 //!   vertical part; on a slope the normal alone would sum to m·g·cos²θ and only normal +
 //!   friction balances m·g (docs/robot.md §3), as a force sensor between tibia and foot measures
-//!   in statics. `instant` takes the last physics step before t_k, `mean` the cycle's mean.
-//!   A (rare) negative mean is clipped to 0: the schema requires GRF ≥ 0.
+//!   in statics.
+//! - The foot force sensor's bandwidth (`GrfSensor`): the per-step contact force is a solver
+//!   quantity whose impulse rapier shares unevenly between successive 1 ms steps (a standing
+//!   foot reads 0.5 N and 11 N on consecutive steps), which no load cell sees. The sensor's
+//!   output is a first-order low-pass of it, τ·ẏ = F − y, τ = 1/(2π·f_c) with the cutoff
+//!   `SimParams::grf_sensor_cutoff_hz` (default 15 Hz, a published setting of a foot-sized
+//!   3-axis force sensor's DAQ, docs/robot.md §3), discretised exactly for the step-wise
+//!   constant force (each step's impulse / dt): y_n = y_{n−1} + α·(F_n − y_{n−1}),
+//!   α = 1 − exp(−dt/τ). It runs from t = 0 (the dropped foot reads 0), warm-up included.
+//!   `instant` is the sensor's output at the sample time t_k, `mean` the mean of its output over
+//!   the cycle: a robot can only average what its sensor outputs. The two means differ by a
+//!   boundary term only, Σₙ yₙ/N = Σₙ Fₙ/N − (1−α)/α·(y_N − y_0)/N (a delay of ≈ τ), so the
+//!   mean keeps the force balance. f_c = 0 turns the filter off (the raw per-step force).
+//!   A (rare) negative value is clipped to 0: the schema requires GRF ≥ 0.
 //!
 //! Torque and GRF sampling are chosen independently (`SamplingSpec`).
 
@@ -30,7 +42,7 @@ use super::servo::ServoParams;
 /// Name of the torque readout, for the sidecar.
 pub const TORQUE_READOUT: &str = "present_current: motor current read per servo at its bus instant, quantised to 2.69 mA, × read_torque_per_a (motor-side torque on the child link about +axis)";
 /// Name of the GRF readout, for the sidecar.
-pub const GRF_READOUT: &str = "contact: world-z component of the ground's contact force on the foot, normal + Coulomb friction, each the step's total impulse / dt";
+pub const GRF_READOUT: &str = "contact: world-z component of the ground's contact force on the foot, normal + Coulomb friction, each the step's total impulse / dt, through the foot force sensor's first-order low-pass of cutoff params.grf_sensor_cutoff_hz (0 = none); instant = the sensor output at the sample time, mean = its mean over the cycle";
 
 /// How a sample summarises its window.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
@@ -39,7 +51,8 @@ pub enum Sampling {
     /// Mean over the sample window (default).
     #[default]
     Mean,
-    /// The value of the last physics step before the sample time.
+    /// The value at the sample time (torque: at the servo's bus instant; GRF: the force
+    /// sensor's output after the last physics step before the sample time).
     Instant,
 }
 
@@ -108,6 +121,46 @@ pub fn read_grf(world: &PhysicsWorld, robot: &Robot, dt: f64, substeps: usize) -
     core::array::from_fn(|leg| foot_force(world, robot, leg, dt, substeps).z as f64)
 }
 
+/// The foot force sensors' bandwidth: a first-order low-pass of each foot's per-step vertical
+/// force (module docs). Its state is the four sensors' outputs, N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GrfSensor {
+    /// Weight of the new force per step, α = 1 − exp(−2π·f_c·dt); 1 = no filter.
+    alpha: f64,
+    /// The sensors' outputs after the last step, N (legs FR, HR, FL, HL).
+    output: [f64; 4],
+}
+
+impl GrfSensor {
+    /// Sensors of cutoff `cutoff_hz` (0 = no filter) read every `dt` s, at rest at 0 N.
+    pub fn new(cutoff_hz: f64, dt: f64) -> Self {
+        GrfSensor { alpha: Self::alpha(cutoff_hz, dt), output: [0.0; 4] }
+    }
+
+    /// α = 1 − exp(−dt/τ), τ = 1/(2π·f_c): the exact step of τ·ẏ = F − y under a force held
+    /// constant over the step; 1 for `cutoff_hz` = 0.
+    pub fn alpha(cutoff_hz: f64, dt: f64) -> f64 {
+        if cutoff_hz > 0.0 {
+            -(-std::f64::consts::TAU * cutoff_hz * dt).exp_m1()
+        } else {
+            1.0
+        }
+    }
+
+    /// Advance by one physics step whose (raw) foot forces were `force`; returns the outputs.
+    pub fn step(&mut self, force: &[f64; 4]) -> [f64; 4] {
+        if self.alpha >= 1.0 {
+            // no filter: the raw force itself, bit for bit
+            self.output = *force;
+        } else {
+            for (y, f) in self.output.iter_mut().zip(force) {
+                *y += self.alpha * (f - *y);
+            }
+        }
+        self.output
+    }
+}
+
 /// The physics step within a cycle of `steps` steps (1-based, the last = the sample time) at
 /// which each servo is read, for a bus interval `interval_s` and step `dt`.
 pub fn bus_read_steps(steps: usize, interval_s: f64, dt: f64) -> [usize; 12] {
@@ -128,7 +181,8 @@ pub struct Window {
 }
 
 impl Window {
-    /// Add one physics step's motor currents (A) and GRFs (N); `read_steps` are the bus instants.
+    /// Add one physics step's motor currents (A) and GRF sensor outputs (N); `read_steps` are
+    /// the bus instants.
     pub fn push(&mut self, current: &[f64; 12], grf: &[f64; 4], read_steps: &[usize; 12]) {
         self.n += 1;
         for i in 0..12 {
@@ -190,5 +244,65 @@ mod tests {
         assert!((m.grf[1] - (49.0 * 2.0 - 1.0) / 50.0).abs() < 1e-12);
         // quantisation: a reading is a whole number of 2.69 mA units
         assert!(((m.torque[11] / 1.79 / 0.00269) - (m.torque[11] / 1.79 / 0.00269).round()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn grf_sensor_step_response_is_the_first_order_closed_form() {
+        // τ·ẏ = F − y with F = 1 N from t = 0: y(t) = 1 − exp(−t/τ), τ = 1/(2π·f_c), at every
+        // step instant t = n·dt (the discretisation is exact for a force held over the step).
+        for (fc, dt) in [(15.0, 1e-3), (50.0, 1e-3), (7.3, 2e-4)] {
+            let tau = 1.0 / (std::f64::consts::TAU * fc);
+            let mut s = GrfSensor::new(fc, dt);
+            for n in 1..=2000 {
+                let y = s.step(&[1.0, 2.0, 0.0, -1.0]);
+                let closed = 1.0 - (-(n as f64) * dt / tau).exp();
+                assert!((y[0] - closed).abs() < 1e-12, "f_c {fc}, n {n}: {} vs {closed}", y[0]);
+                assert!((y[1] - 2.0 * closed).abs() < 2e-12 && y[2] == 0.0 && (y[3] + closed).abs() < 1e-12);
+            }
+        }
+        // 15 Hz at 1 ms: 63.2 % after τ = 10.6 ms, i.e. between steps 10 and 11
+        let mut s = GrfSensor::new(15.0, 1e-3);
+        let y: Vec<f64> = (0..11).map(|_| s.step(&[1.0; 4])[0]).collect();
+        assert!(y[9] < 1.0 - (-1.0f64).exp() && y[10] > 1.0 - (-1.0f64).exp(), "{y:?}");
+    }
+
+    #[test]
+    fn grf_sensor_damps_the_step_to_step_alternation_and_keeps_the_mean() {
+        let (fc, dt) = (15.0, 1e-3);
+        let a = GrfSensor::alpha(fc, dt);
+        // An alternation F = m ± d (the Nyquist frequency of the physics step) settles to
+        // m ± d·α/(2 − α): the gain of y_n = (1−α)·y_{n−1} + α·F_n at z = −1.
+        let mut s = GrfSensor::new(fc, dt);
+        let mut last = [0.0; 2];
+        for n in 0..2000 {
+            let y = s.step(&[if n % 2 == 0 { 11.0 } else { 1.0 }; 4])[0];
+            last[n % 2] = y;
+        }
+        let amp = 0.5 * (last[0] - last[1]);
+        assert!((amp - 5.0 * a / (2.0 - a)).abs() < 1e-9, "amplitude {amp}");
+        assert!((0.5 * (last[0] + last[1]) - 6.0).abs() < 1e-9, "centre {}", 0.5 * (last[0] + last[1]));
+        // Over any window, Σ y/N = Σ F/N − (1−α)/α · (y_N − y_0)/N (sum of the recursion).
+        let mut s = GrfSensor::new(fc, dt);
+        let mut x = 0.3f64;
+        for _ in 0..37 {
+            x = (x * 3.9 * (1.0 - x)).clamp(0.0, 1.0); // an irregular (logistic-map) force
+            s.step(&[20.0 * x; 4]);
+        }
+        let y0 = s.step(&[0.0; 4])[0];
+        let (mut sum_f, mut sum_y, mut y_n) = (0.0, 0.0, y0);
+        let n = 50;
+        for _ in 0..n {
+            x = (x * 3.9 * (1.0 - x)).clamp(0.0, 1.0);
+            let f = 20.0 * x;
+            y_n = s.step(&[f; 4])[0];
+            sum_f += f;
+            sum_y += y_n;
+        }
+        let predicted = sum_f / n as f64 - (1.0 - a) / a * (y_n - y0) / n as f64;
+        assert!((sum_y / n as f64 - predicted).abs() < 1e-10, "{} vs {predicted}", sum_y / n as f64);
+        // f_c = 0: no filter, the raw force bit for bit
+        let mut raw = GrfSensor::new(0.0, dt);
+        assert_eq!(raw.step(&[0.1, 0.7, 3.3, 1e-9]), [0.1, 0.7, 3.3, 1e-9]);
+        assert_eq!(raw.step(&[0.3, 0.2, 0.0, 5.0]), [0.3, 0.2, 0.0, 5.0]);
     }
 }
