@@ -30,6 +30,10 @@ pub struct Args {
     /// GRF sampling, overriding --sampling.
     #[arg(long, value_enum)]
     grf_sampling: Option<Sampling>,
+    /// Cutoff of the foot force sensors' first-order low-pass, Hz (default: the robot
+    /// parameters' 15 Hz; 0 = the raw per-step contact force; docs/robot.md §3).
+    #[arg(long)]
+    grf_sensor_cutoff_hz: Option<f64>,
     /// Command schedule drawn from the seed (speed, frequency, heading/turn rate, duty, stops).
     #[arg(long)]
     commands: bool,
@@ -64,6 +68,9 @@ pub struct Args {
 
 pub fn main(a: Args) -> resbench::Result<()> {
     let mut cfg = SimConfig::new(Terrain::parse(&a.terrain)?, a.samples, a.seed);
+    if let Some(f) = a.grf_sensor_cutoff_hz {
+        cfg.params.grf_sensor_cutoff_hz = f;
+    }
     cfg.sampling = SamplingSpec { torque: a.torque_sampling.unwrap_or(a.sampling), grf: a.grf_sampling.unwrap_or(a.sampling) };
     cfg.conditions = Conditions {
         torque_noise_pct: a.torque_noise_pct,
