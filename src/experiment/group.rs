@@ -13,8 +13,9 @@
 //!    sample, so 80 % of each fault run is shared). The plan lists a seed's fault scenarios
 //!    together so that they meet in one chunk.
 //! 3. **Runs of one kind in one pass** (with `RESBENCH_BATCH` > 1, instead of 2). Up to
-//!    [`BATCH`] distinct runs of the same kind go to [`run_all`] together, which uses the kind's one-pass path ([`Reservoir::run_batch`], e.g.
-//!    the LSM's lockstep engine) when it has one. Every run's states are bit for bit its single
+//!    [`BATCH`] distinct runs of the same kind go to [`run_all`] together, which uses the
+//!    kind's one-pass path ([`Reservoir::run_batch`], e.g. the LSM's lockstep engine) when it
+//!    has one. Every run's states are bit for bit its single
 //!    run's, so `results.csv` is the same whatever the grouping (`tests/batch.rs`,
 //!    `tests/determinism.rs`).
 //!

@@ -180,6 +180,12 @@ pub fn run_shared(model: &dyn Reservoir, inputs: &[ArrayView2<f64>]) -> Vec<Resu
     inputs.iter().map(|x| model.run(*x)).collect()
 }
 
+/// Whether `inputs` is non-empty and every input has the first one's shape (what
+/// [`Reservoir::run_forked`] needs; a model returns `None` otherwise).
+pub fn one_shape(inputs: &[ArrayView2<f64>]) -> bool {
+    inputs.first().is_some_and(|a| inputs.iter().all(|x| x.dim() == a.dim()))
+}
+
 /// Check an input matrix against a reservoir's input dimension.
 pub fn check_inputs(model: &dyn Reservoir, inputs: ArrayView2<f64>) -> Result<()> {
     if inputs.ncols() != model.input_dim() {

@@ -16,6 +16,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::current_input::CurrentInput;
+use super::fired::push_fired;
 use super::izhikevich;
 use super::network::Network;
 use super::poisson::Trains;
@@ -140,26 +141,14 @@ impl<'a> Part<'a> {
         Ok(())
     }
 
-    /// After the neuron update of step `m`: a scan of the (rare) spike flags `spk` (this
-    /// network's, padding included: 8 flag bytes as one word, its set bytes found with
-    /// trailing_zeros, ascending, so padding comes last), then step 4, the deliveries.
+    /// After the neuron update of step `m`: the scan of the (rare) spike flags `spk` (this
+    /// network's, padding included, [`push_fired`]), then step 4, the deliveries.
     #[inline(always)]
     pub(super) fn outputs<O: Observer>(&mut self, m: u64, spk: &[u8], obs: &mut O) {
         let Part { net, fired, spike_ring, tso, deliver_before, st, .. } = self;
         let net: &Network = net;
         let n = net.n;
-        let (blocks, _) = spk.as_chunks::<8>();
-        'scan: for (b, flags) in blocks.iter().enumerate() {
-            let mut word = u64::from_le_bytes(*flags);
-            while word != 0 {
-                let i = 8 * b + (word.trailing_zeros() / 8) as usize;
-                if i >= n {
-                    break 'scan;
-                }
-                fired.push(i as u32);
-                word &= word - 1;
-            }
-        }
+        push_fired(spk, n, fired);
         // 4. deliveries (§1.4, §1.6)
         if !fired.is_empty() {
             let stamp = m + 1;

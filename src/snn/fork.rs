@@ -40,7 +40,7 @@ where
                 return Err(Error::param("generators", g.len(), &format!("{} step current generators", net.n_gens)));
             }
             let (mut e, mut t, mut o) = (engine.clone(), trains.clone(), obs.clone());
-            let currents = e.currents_mut().rebind(g).ok_or_else(|| Error::numerical("lsm fork", "the run's currents cannot be rebound"))?;
+            let currents = e.currents_mut().rebind(g).ok_or_else(|| Error::numerical("spiking fork", "the run's currents cannot be rebound"))?;
             *e.currents_mut() = currents;
             e.advance(n_steps, &mut t, &mut o)?;
             Ok((e.finish(), o))

@@ -34,6 +34,7 @@ pub mod connect;
 pub mod current_input;
 pub mod draw;
 pub mod engine;
+pub mod fired;
 pub mod fork;
 pub mod izhikevich;
 pub mod liquid_state;

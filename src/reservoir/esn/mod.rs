@@ -257,11 +257,10 @@ impl Reservoir for Esn {
     /// The first input run in full; each other one from the state before its first row that
     /// differs (the same update on the same state: the same bits).
     fn run_forked(&self, inputs: &[ArrayView2<f64>]) -> Option<Result<Vec<Run>>> {
-        let first = *inputs.first()?;
-        let n = first.nrows();
-        if inputs.iter().any(|x| x.nrows() != n || x.ncols() != first.ncols()) {
+        if !super::one_shape(inputs) {
             return None;
         }
+        let (first, n) = (inputs[0], inputs[0].nrows());
         let base = match self.run(first) {
             Ok(r) => r,
             Err(e) => return Some(Err(e)),

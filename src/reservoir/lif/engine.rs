@@ -18,6 +18,7 @@ use super::build::LifNet;
 use super::pass::{self, ConstArrays, StateArrays};
 use super::spikes::SpikeInput;
 use crate::snn::current_input::CurrentInput;
+use crate::snn::fired::push_fired;
 use crate::snn::ring::Ring;
 use crate::snn::sim::Observer;
 use crate::snn::time::stamp_ms;
@@ -130,7 +131,7 @@ impl<'a> Engine<'a> {
                 self.currents.apply(m, &mut self.cur);
             }
             if pass::step_all(self.simd, &p, &self.consts, &mut self.st, &self.cur, self.ring_ex.row_mut(m), self.ring_in.row_mut(m)) {
-                pass::push_fired(&self.st.fired, &mut self.fired);
+                push_fired(&self.st.fired, net.n, &mut self.fired);
             }
             if !self.fired.is_empty() {
                 let stamp = m + 1;

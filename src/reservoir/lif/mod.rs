@@ -327,11 +327,7 @@ impl Reservoir for Lif {
     }
     /// Current input: the shared prefix simulated once (file `fork.rs`); Poisson input: `None`.
     fn run_forked(&self, inputs: &[ArrayView2<f64>]) -> Option<Result<Vec<Run>>> {
-        let n = inputs.first()?.nrows();
-        if self.net.spike_input || inputs.iter().any(|x| x.nrows() != n) {
-            return None;
-        }
-        Some(self.run_forked_currents(inputs))
+        (!self.net.spike_input && super::one_shape(inputs)).then(|| self.run_forked_currents(inputs))
     }
     fn input_shares(&self, inputs: ArrayView2<f64>) -> Result<Option<crate::reservoir::InputShares>> {
         self.input_shares_of(inputs).map(Some)

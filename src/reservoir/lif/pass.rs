@@ -64,28 +64,6 @@ impl StateArrays {
     }
 }
 
-/// Append to `out` the indices of the set flags in `fired`, in index order. Reads eight flags
-/// at a time and skips all-zero words: a step with a spike has one or a few of the liquid's
-/// flags set, and a byte-by-byte scan was a quarter of a Poisson-input run.
-pub fn push_fired(fired: &[u8], out: &mut Vec<u32>) {
-    let mut chunks = fired.chunks_exact(8);
-    let mut base = 0u32;
-    for c in &mut chunks {
-        let mut w = u64::from_le_bytes(c.try_into().expect("chunks of 8"));
-        while w != 0 {
-            let byte = w.trailing_zeros() / 8;
-            out.push(base + byte);
-            w &= !(0xffu64 << (8 * byte));
-        }
-        base += 8;
-    }
-    for (k, &f) in chunks.remainder().iter().enumerate() {
-        if f != 0 {
-            out.push(base + k as u32);
-        }
-    }
-}
-
 /// One step of every neuron: `i0` the currents stored in the previous step, `s_ex`, `s_in` the
 /// spike slots of this step (cleared). Returns whether any neuron fired (flags in `st.fired`).
 pub fn step_all(simd: Simd, p: &Propagators, c: &ConstArrays, st: &mut StateArrays, i0: &[f64], s_ex: &mut [f64], s_in: &mut [f64]) -> bool {
@@ -160,17 +138,6 @@ fn lane_outlined(p: &Propagators, theta: f64, reset: f64, ref_steps: f64, i_e: f
 
 #[cfg(test)]
 mod tests {
-    #[test]
-    fn push_fired_lists_the_set_flags_in_order() {
-        for n in [0usize, 1, 7, 8, 9, 135, 200] {
-            let flags: Vec<u8> = (0..n).map(|k| [0u8, 1, 0, 0, 255, 0, 0, 0, 0, 2, 0][k % 11]).collect();
-            let mut got = vec![];
-            push_fired(&flags, &mut got);
-            let want: Vec<u32> = (0..n).filter(|&k| flags[k] != 0).map(|k| k as u32).collect();
-            assert_eq!(got, want, "n = {n}");
-        }
-    }
-
     use super::super::neuron::{step_fields, Consts, Propagators};
     use super::*;
     use rand::{RngExt, SeedableRng};

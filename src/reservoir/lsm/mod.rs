@@ -331,11 +331,7 @@ impl Reservoir for Lsm {
     }
     /// The shared prefix of the inputs simulated once (`crate::snn::fork`).
     fn run_forked(&self, inputs: &[ArrayView2<f64>]) -> Option<Result<Vec<Run>>> {
-        let n = inputs.first()?.nrows();
-        if inputs.iter().any(|x| x.nrows() != n) {
-            return None;
-        }
-        Some(self.run_forked_same_length(inputs))
+        super::one_shape(inputs).then(|| self.run_forked_same_length(inputs))
     }
     fn input_shares(&self, inputs: ArrayView2<f64>) -> Result<Option<InputShares>> {
         self.input_shares_with_count(inputs).map(|r| Some(r.0))
