@@ -27,7 +27,7 @@ fn per_step(stand: bool, cutoff_hz: f64, steps: usize) -> Vec<[f64; 4]> {
     cfg.params.sample_period_s = cfg.params.dt_s;
     cfg.params.grf_sensor_cutoff_hz = cutoff_hz;
     cfg.sampling = SamplingSpec { torque: Sampling::Mean, grf: Sampling::Instant };
-    let ds = generate(&cfg, |_| {}).expect("simulation");
+    let ds = generate(&cfg, |_| {}).unwrap_or_else(|e| fail(&e.to_string()));
     (0..ds.len()).map(|i| core::array::from_fn(|l| ds.grf[[i, l]])).collect()
 }
 
@@ -84,14 +84,22 @@ fn spectrum(x: &[f64], f_hz: f64) -> (f64, f64) {
 }
 
 fn main() {
-    let cutoffs: Vec<f64> = {
-        let a: Vec<f64> = std::env::args().skip(1).map(|s| s.parse().expect("a cutoff in Hz")).collect();
-        if a.is_empty() {
-            vec![0.0, 150.0, 50.0, 15.0]
-        } else {
-            a
+    let mut cutoffs = vec![];
+    for s in std::env::args().skip(1) {
+        let mut cfg = SimConfig::new(Terrain::Flat, 1, 1);
+        match s.parse::<f64>() {
+            Ok(fc) => cfg.params.grf_sensor_cutoff_hz = fc,
+            Err(_) => fail(&format!("cutoff_hz: expected a frequency in Hz, got {s:?}")),
         }
-    };
+        // the same check the generator makes, before minutes of simulation
+        if let Err(e) = cfg.validate() {
+            fail(&e.to_string());
+        }
+        cutoffs.push(cfg.params.grf_sensor_cutoff_hz);
+    }
+    if cutoffs.is_empty() {
+        cutoffs = vec![0.0, 150.0, 50.0, 15.0];
+    }
     let (stand_steps, walk_steps) = (2000, 8000);
     let raw_stand = per_step(true, 0.0, stand_steps);
     let raw_walk = per_step(false, 0.0, walk_steps);
@@ -120,4 +128,9 @@ fn main() {
             nyq
         );
     }
+}
+
+fn fail(msg: &str) -> ! {
+    eprintln!("error: {msg}");
+    std::process::exit(2)
 }
