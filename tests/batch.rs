@@ -3,6 +3,9 @@
 //! differ in size, neuron parameters, seed, input length and SIMD level, every state, count,
 //! spike stamp and final synapse state is bit for bit the single run's.
 
+mod common;
+
+use common::inputs::bits;
 use ndarray::Array2;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -19,10 +22,6 @@ use resbench::snn::time::H;
 fn currents(n: usize, d: usize, seed: u64) -> Array2<f64> {
     let mut r = ChaCha8Rng::seed_from_u64(seed);
     Array2::from_shape_fn((n, d), |_| r.random_range(0.0..50.0))
-}
-
-fn bits(a: &Array2<f64>) -> Vec<u64> {
-    a.iter().map(|v| v.to_bits()).collect()
 }
 
 /// Different liquids (paper, small, larger with E+I readout and last-spike states), seeds and

@@ -11,8 +11,6 @@
 mod common;
 
 use ndarray::Array2;
-use rand::{RngExt, SeedableRng};
-use resbench::data::encoding::Encoding;
 use resbench::reservoir::{Kinds, ParamMap, Reservoir, REGISTRY};
 
 fn kinds() -> Kinds {
@@ -25,12 +23,9 @@ fn build(name: &str, p: &ParamMap, seed: u64) -> resbench::Result<Box<dyn Reserv
 
 const N: usize = 400;
 
-/// Inputs spanning the model's encoded range (centre ± half_range, and a little beyond as test
-/// torques may be).
+/// Inputs spanning the model's encoded range, and a little beyond as test torques may be.
 fn encoded_inputs(model: &dyn Reservoir, seed: u64) -> Array2<f64> {
-    let Encoding::Symmetric { centre, half_range } = model.encoding();
-    let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    Array2::from_shape_fn((N, model.input_dim()), |_| centre + half_range * r.random_range(-1.1..1.1))
+    common::inputs::encoded_inputs(model, N, seed, 1.1)
 }
 
 #[test]

@@ -3,26 +3,17 @@
 //! stepper refuses bad rows with an error and goes on, and every compiled SIMD level gives the
 //! same bits, batch and stepped.
 
+mod common;
+
+use common::inputs::{bits, encoded_inputs};
 use ndarray::{s, Array2};
 use proptest::prelude::*;
-use rand::{RngExt, SeedableRng};
-use resbench::data::encoding::Encoding;
 use resbench::reservoir::esn::{Esn, EsnParams, Kernel, Storage};
 use resbench::reservoir::lsm::{Lsm, LsmParams};
 use resbench::reservoir::{build, ParamMap, Reservoir, REGISTRY};
 use resbench::simd::Simd;
 
 /// Inputs over the model's encoded range and a little beyond (as fault-free test torques may be).
-fn encoded_inputs(model: &dyn Reservoir, n: usize, seed: u64) -> Array2<f64> {
-    let Encoding::Symmetric { centre, half_range } = model.encoding();
-    let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    Array2::from_shape_fn((n, model.input_dim()), |_| centre + half_range * r.random_range(-1.1..1.1))
-}
-
-fn bits(a: &Array2<f64>) -> Vec<u64> {
-    a.iter().map(|v| v.to_bits()).collect()
-}
-
 /// The states of `inputs` stepped one row at a time.
 fn stepped(model: &dyn Reservoir, inputs: &Array2<f64>) -> Array2<f64> {
     let mut st = model.start().unwrap_or_else(|e| panic!("{}: start failed: {e}", model.name()));
@@ -50,7 +41,7 @@ proptest! {
     fn stepping_gives_the_batch_states(model_seed in 0u64..1000, input_seed in any::<u64>(), n in 0usize..70) {
         for spec in REGISTRY {
             let model = build(spec.name, &ParamMap::new(), model_seed).unwrap();
-            let u = encoded_inputs(model.as_ref(), n, input_seed);
+            let u = encoded_inputs(model.as_ref(), n, input_seed, 1.1);
             assert_stepping_is_batch(model.as_ref(), &u, &format!("{} seed {model_seed}, n {n}", spec.name));
         }
     }
@@ -73,7 +64,7 @@ fn stepping_gives_the_batch_states_for_variants() {
     for (i, (kind, sets)) in sets.iter().enumerate() {
         let p = resbench::reservoir::params::parse_sets(&sets[..]).unwrap();
         let model = build(kind, &p, 40 + i as u64).unwrap_or_else(|e| panic!("{kind} {sets:?}: {e}"));
-        let u = encoded_inputs(model.as_ref(), 60, i as u64);
+        let u = encoded_inputs(model.as_ref(), 60, i as u64, 1.1);
         assert_stepping_is_batch(model.as_ref(), &u, &format!("{kind} {sets:?}"));
     }
 }
@@ -84,7 +75,7 @@ fn stepping_gives_the_batch_states_for_variants() {
 fn bad_rows_are_errors_and_the_stepper_goes_on() {
     for spec in REGISTRY {
         let model = build(spec.name, &ParamMap::new(), 3).unwrap();
-        let u = encoded_inputs(model.as_ref(), 12, 9);
+        let u = encoded_inputs(model.as_ref(), 12, 9, 1.1);
         let batch = model.run(u.view()).unwrap().states;
         let mut st = model.start().unwrap();
         let mut out = vec![0.0; model.state_dim()];
@@ -119,7 +110,7 @@ fn every_simd_level_gives_the_same_esn_states() {
     for storage in [Storage::Dense, Storage::Sparse] {
         let p = EsnParams { units: 103, lr: 0.6, include_input: true, storage, ..Default::default() };
         let base = Esn::new(&p, 12, 5).unwrap();
-        let u = encoded_inputs(&base, 300, 2);
+        let u = encoded_inputs(&base, 300, 2, 1.1);
         let want = base.clone().with_kernel(Kernel::SCALAR).run(u.view()).unwrap().states;
         for &k in &levels {
             let esn = base.clone().with_kernel(k);
@@ -135,7 +126,7 @@ fn every_simd_level_gives_the_same_esn_states() {
 #[test]
 fn every_simd_level_gives_the_same_lsm_states() {
     let base = Lsm::new(LsmParams { n_exc: 40, n_inh: 10, readout_inh: true, ..LsmParams::default() }, 8).unwrap();
-    let u = encoded_inputs(&base, 80, 4);
+    let u = encoded_inputs(&base, 80, 4, 1.1);
     let want = base.clone().with_simd(Simd::SCALAR).run(u.view()).unwrap();
     assert!(want.ops.synaptic_events > 1000, "the liquid is active");
     for k in Simd::available() {
@@ -152,7 +143,7 @@ fn every_simd_level_gives_the_same_lsm_states() {
 #[test]
 fn lsm_stepper_advances_one_interval_per_sample() {
     let lsm = Lsm::new(LsmParams::default(), 1).unwrap();
-    let u = encoded_inputs(&lsm, 10, 1);
+    let u = encoded_inputs(&lsm, 10, 1, 1.1);
     let mut st = lsm.start().unwrap();
     let mut out = vec![0.0; lsm.state_dim()];
     for t in 0..10u64 {

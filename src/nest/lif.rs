@@ -21,7 +21,7 @@
 //! the export and the engine: every spike (index and stamp), V_m bit for bit, states within
 //! [`STATE_TOL`] (numpy sums pairwise), final u, x, y bit for bit.
 
-use std::fmt::{self, Write as _};
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use ndarray::{Array2, ArrayView2};
@@ -42,7 +42,8 @@ use crate::snn::sim::Observer;
 use crate::snn::time::{delay_steps, ms_to_steps, H};
 use crate::snn::tsodyks::Tsodyks;
 
-pub use super::replay::STATE_TOL;
+pub use super::report::{Report, STATE_TOL};
+use super::report::Wording;
 
 /// V_m is recorded for this long (ms) from the start (meta.json `vm_ms`).
 pub const VM_MS: f64 = 10.0;
@@ -292,7 +293,7 @@ impl LifCase {
     }
 
     /// Run and compare with NEST's outputs in the directory.
-    pub fn check(&self) -> Result<LifReport> {
+    pub fn check(&self) -> Result<Report> {
         let md = self.net.min_delay.max(1);
         let last_slice = ((self.n_steps.max(1) - 1) / md) * md;
         let gens;
@@ -310,7 +311,7 @@ impl LifCase {
         let mut obs = (state, &mut rec);
         engine.advance(self.n_steps, &mut obs);
         let ws = obs.0.window_sum;
-        let mut rep = LifReport::default();
+        let mut rep = Report::new(Wording { vm: "V_m", vm_file: "vm.csv", ..Wording::default() });
         // spikes
         let sp = self.dir.join("spikes.csv");
         let (h, rows) = table(&sp)?;
@@ -318,13 +319,7 @@ impl LifCase {
         for (r, c) in &rows {
             nest.push((get::<u64>(&sp, &h, *r, c, "step")?, get::<usize>(&sp, &h, *r, c, "index")?));
         }
-        nest.sort_unstable();
-        let mut ours = rec.spikes.clone();
-        ours.sort_unstable();
-        rep.spikes_expected = nest.len();
-        rep.spikes_got = ours.len();
-        rep.spikes_matched = nest.iter().zip(&ours).take_while(|(a, b)| a == b).count();
-        rep.first_spike_mismatch = nest.iter().zip(&ours).find(|(a, b)| a != b).map(|(a, b)| (a.1, a.0, b.1, b.0));
+        rep.spikes(nest, rec.spikes.clone());
         // V_m
         let vp = self.dir.join("vm.csv");
         let (h, rows) = table(&vp)?;
@@ -344,13 +339,8 @@ impl LifCase {
         if sp.exists() {
             let st = matrix(&sp)?;
             for (k, row) in st.iter().enumerate() {
-                for (i, v) in row.iter().enumerate() {
-                    rep.states += 1;
-                    let d = ws.get(k * self.net.n + i).map_or(f64::INFINITY, |x| (x - v).abs());
-                    rep.max_state_err = rep.max_state_err.max(d);
-                    if d <= STATE_TOL {
-                        rep.states_matched += 1;
-                    }
+                for (i, &v) in row.iter().enumerate() {
+                    rep.state(v, ws.get(k * self.net.n + i).copied());
                 }
             }
         } else {
@@ -361,12 +351,8 @@ impl LifCase {
         let (h, rows) = table(&fp)?;
         let fin = engine.synapses();
         for (k, (r, c)) in rows.iter().enumerate() {
-            rep.synapses += 1;
             let g = |col: &str| get::<f64>(&fp, &h, *r, c, col);
-            let (u, x, y) = (g("u")?, g("x")?, g("y")?);
-            if fin.get(k).is_some_and(|s| s.u.to_bits() == u.to_bits() && s.x.to_bits() == x.to_bits() && s.y.to_bits() == y.to_bits()) {
-                rep.synapses_matched += 1;
-            }
+            rep.synapse((g("u")?, g("x")?, g("y")?), fin.get(k));
         }
         Ok(rep)
     }
@@ -390,64 +376,3 @@ impl Observer for Rec {
     }
 }
 
-/// What matched.
-#[derive(Debug, Clone, Default)]
-pub struct LifReport {
-    /// Spikes in `spikes.csv`.
-    pub spikes_expected: usize,
-    /// Spikes of our run.
-    pub spikes_got: usize,
-    /// Leading (stamp, index) pairs equal in time order.
-    pub spikes_matched: usize,
-    /// First difference: (NEST index, stamp, our index, stamp).
-    pub first_spike_mismatch: Option<(usize, u64, usize, u64)>,
-    /// V_m samples in `vm.csv`.
-    pub vm_samples: usize,
-    /// Bit-equal samples.
-    pub vm_matched: usize,
-    /// First differing sample: (index, step, NEST, ours).
-    pub first_vm_mismatch: Option<(usize, u64, f64, f64)>,
-    /// State entries.
-    pub states: usize,
-    /// Entries within [`STATE_TOL`].
-    pub states_matched: usize,
-    /// Largest state difference.
-    pub max_state_err: f64,
-    /// No `states.csv` in the directory: states were not compared.
-    pub states_skipped: bool,
-    /// Synapses in `connections_final.csv`.
-    pub synapses: usize,
-    /// Synapses with u, x, y bit-equal.
-    pub synapses_matched: usize,
-}
-
-impl LifReport {
-    /// Everything matched.
-    pub fn all_match(&self) -> bool {
-        self.spikes_matched == self.spikes_expected
-            && self.spikes_got == self.spikes_expected
-            && self.vm_matched == self.vm_samples
-            && self.states_matched == self.states
-            && self.synapses_matched == self.synapses
-    }
-}
-
-impl fmt::Display for LifReport {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "spikes:          {} of {} match (NEST {}, ours {})", self.spikes_matched, self.spikes_expected, self.spikes_expected, self.spikes_got)?;
-        if let Some((i, s, j, t)) = self.first_spike_mismatch {
-            writeln!(f, "  first difference: NEST neuron {i} at step {s}, ours neuron {j} at step {t}")?;
-        }
-        writeln!(f, "V_m samples:     {} of {} bit-equal", self.vm_matched, self.vm_samples)?;
-        if let Some((i, m, a, b)) = self.first_vm_mismatch {
-            writeln!(f, "  first difference: neuron {i} after step {m}: NEST {a:?}, ours {b:?}")?;
-        }
-        if self.states_skipped {
-            writeln!(f, "states:          skipped (no states.csv; they follow from the spikes)")?;
-        } else {
-            writeln!(f, "states:          {} of {} within {:e} (max |diff| {:.3e})", self.states_matched, self.states, STATE_TOL, self.max_state_err)?;
-        }
-        writeln!(f, "final synapses:  {} of {} tsodyks (u, x, y) bit-equal", self.synapses_matched, self.synapses)?;
-        write!(f, "{}", if self.all_match() { "ALL MATCH" } else { "MISMATCH" })
-    }
-}

@@ -10,8 +10,11 @@
 //! * [`lif`]: the same for the `lif` liquid (`resbench export-lif`, `scripts/peers/nest_lif.py`;
 //!   `resbench replay` recognises its directories by `meta.json`).
 //!
+//! * [`report`]: what a replay matched, one report for both.
+//!
 //! Nothing in the experiment pipeline depends on this module.
 
 pub mod export;
 pub mod lif;
 pub mod replay;
+pub mod report;

@@ -9,7 +9,6 @@
 //! Neuron indices follow the fixture: enc0… first, then E0…, then I0…; generator c is `gen{c}`.
 
 use std::collections::HashMap;
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
@@ -24,8 +23,8 @@ use crate::snn::step_current::StepCurrent;
 use crate::snn::time::{delay_steps, ms_to_steps};
 use crate::snn::tsodyks::Tsodyks;
 
-/// Tolerance on states (NEST's were summed by numpy, pairwise).
-pub const STATE_TOL: f64 = 1e-12;
+pub use super::report::{Report, STATE_TOL};
+use super::report::Wording;
 
 /// Population index of a label (`enc3`, `E0`, `I2`, `gen4`, `noise7`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -261,22 +260,19 @@ impl Case {
         let out = simulate(&self.net, self.n_steps, &self.gens, &mut trains, &mut obs)?;
         (rec, state) = obs;
 
-        let mut rep = Report::default();
+        let mut rep = Report::new(Wording {
+            vm: "V_m/U_m",
+            vm_file: "vm_first50ms.csv",
+            states: "; window-sum and last-spike",
+            neurons: format!(" (enc 0..{}, E from {})", self.n_enc, self.n_enc),
+        });
         // spikes
         let spath = self.dir.join("spikes.csv");
         let mut expected: Vec<(u64, usize)> = Vec::new();
         for (r, c) in rows(&spath, true)? {
             expected.push((num(&spath, r, "step", &c[1])?, num(&spath, r, "index", &c[0])?));
         }
-        expected.sort_unstable();
-        let mut got = rec.spikes.clone();
-        got.sort_unstable();
-        rep.spikes_expected = expected.len();
-        rep.spikes_got = got.len();
-        rep.spikes_matched = count_common(&expected, &got);
-        if let Some(first) = expected.iter().zip(&got).find(|(a, b)| a != b) {
-            rep.first_spike_mismatch = Some((first.0 .1, first.0 .0, first.1 .1, first.1 .0));
-        }
+        rep.spikes(expected, rec.spikes.clone());
         // V_m / U_m
         let vm: HashMap<(usize, u64), (f64, f64)> = rec.vm.iter().map(|&(i, s, v, u)| ((i, s), (v, u))).collect();
         rep.vm_samples = vm_expected.len();
@@ -296,13 +292,7 @@ impl Case {
             let cols = self.readout.len();
             for (k, row) in m.iter().enumerate() {
                 for (j, &e) in row.iter().enumerate() {
-                    rep.states += 1;
-                    let g = if k < self.n_patterns && j < cols { ours[k * cols + j] } else { f64::NAN };
-                    let err = (g - e).abs();
-                    rep.max_state_err = rep.max_state_err.max(if err.is_nan() { f64::INFINITY } else { err });
-                    if err <= STATE_TOL {
-                        rep.states_matched += 1;
-                    }
+                    rep.state(e, (k < self.n_patterns && j < cols).then(|| ours[k * cols + j]));
                 }
             }
         }
@@ -314,35 +304,12 @@ impl Case {
             if c.get(2).map(String::as_str) != Some("tsodyks_synapse") {
                 continue;
             }
-            rep.synapses += 1;
             let g = |i: usize, n: &str| num::<f64>(&fpath, r, n, c.get(i).map(String::as_str).unwrap_or(""));
-            let (u, x, y) = (g(6, "u")?, g(7, "x")?, g(8, "y")?);
-            if let Some(s) = fin.get(t) {
-                if s.u.to_bits() == u.to_bits() && s.x.to_bits() == x.to_bits() && s.y.to_bits() == y.to_bits() {
-                    rep.synapses_matched += 1;
-                }
-            }
+            rep.synapse((g(6, "u")?, g(7, "x")?, g(8, "y")?), fin.get(t));
             t += 1;
         }
-        rep.n_enc = self.n_enc;
         Ok(rep)
     }
-}
-
-fn count_common<T: Ord>(a: &[T], b: &[T]) -> usize {
-    let (mut i, mut j, mut n) = (0, 0, 0);
-    while i < a.len() && j < b.len() {
-        match a[i].cmp(&b[j]) {
-            std::cmp::Ordering::Less => i += 1,
-            std::cmp::Ordering::Greater => j += 1,
-            std::cmp::Ordering::Equal => {
-                n += 1;
-                i += 1;
-                j += 1;
-            }
-        }
-    }
-    n
 }
 
 struct Rec {
@@ -366,61 +333,3 @@ impl Observer for Rec {
     }
 }
 
-/// What matched.
-#[derive(Debug, Clone, Default)]
-pub struct Report {
-    /// Spikes in `spikes.csv`.
-    pub spikes_expected: usize,
-    /// Spikes of our run.
-    pub spikes_got: usize,
-    /// (index, stamp) pairs in both.
-    pub spikes_matched: usize,
-    /// First differing spike in time order: (NEST index, stamp, our index, stamp).
-    pub first_spike_mismatch: Option<(usize, u64, usize, u64)>,
-    /// V_m/U_m samples in `vm_first50ms.csv`.
-    pub vm_samples: usize,
-    /// The directory has no `vm_first50ms.csv`: V_m/U_m were not compared.
-    pub vm_skipped: bool,
-    /// Samples bit-equal in both V_m and U_m.
-    pub vm_matched: usize,
-    /// State entries in `states.csv` + `states_last.csv`.
-    pub states: usize,
-    /// Entries within [`STATE_TOL`].
-    pub states_matched: usize,
-    /// Largest state difference.
-    pub max_state_err: f64,
-    /// Tsodyks synapses in `connections_final.csv`.
-    pub synapses: usize,
-    /// Synapses whose u, x, y are bit-equal.
-    pub synapses_matched: usize,
-    n_enc: usize,
-}
-
-impl Report {
-    /// Everything matched.
-    pub fn all_match(&self) -> bool {
-        self.spikes_matched == self.spikes_expected
-            && self.spikes_got == self.spikes_expected
-            && self.vm_matched == self.vm_samples
-            && self.states_matched == self.states
-            && self.synapses_matched == self.synapses
-    }
-}
-
-impl fmt::Display for Report {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "spikes:          {} of {} match (NEST {}, ours {})", self.spikes_matched, self.spikes_expected, self.spikes_expected, self.spikes_got)?;
-        if let Some((i, s, j, t)) = self.first_spike_mismatch {
-            writeln!(f, "  first difference: NEST neuron {i} at step {s}, ours neuron {j} at step {t} (enc 0..{}, E from {})", self.n_enc, self.n_enc)?;
-        }
-        if self.vm_skipped {
-            writeln!(f, "V_m/U_m samples: skipped (no vm_first50ms.csv in the directory)")?;
-        } else {
-            writeln!(f, "V_m/U_m samples: {} of {} bit-equal", self.vm_matched, self.vm_samples)?;
-        }
-        writeln!(f, "states:          {} of {} within {:e} (max |diff| {:.3e}; window-sum and last-spike)", self.states_matched, self.states, STATE_TOL, self.max_state_err)?;
-        writeln!(f, "final synapses:  {} of {} tsodyks (u, x, y) bit-equal", self.synapses_matched, self.synapses)?;
-        write!(f, "{}", if self.all_match() { "ALL MATCH" } else { "MISMATCH" })?;
-        Ok(())
-    }
-}

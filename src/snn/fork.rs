@@ -11,13 +11,66 @@
 
 use rayon::prelude::*;
 
-use super::current_input::first_divergence;
+use super::current_input::{first_divergence, CurrentInput};
+use super::engine::Engine;
 use super::network::Network;
 use super::poisson::Trains;
 use super::sim::{start, Observer, Outcome};
 use super::step_current::StepCurrent;
 use crate::error::{Error, Result};
 use crate::simd::Simd;
+
+/// A spiking engine that runs in pieces with exactly the operations of the uncut run, and whose
+/// input currents can be switched between two pieces: the Izhikevich [`Engine`] (carrying its
+/// noise trains and observer) and the `maass` liquid's (carrying its observer). `C` is what a
+/// run carries besides the engine.
+pub trait Resumable<'a, C>: Clone + Send + Sync {
+    /// Simulate steps `now() .. until`.
+    fn advance_to(&mut self, until: u64, carry: &mut C) -> Result<()>;
+    /// The input currents, to rebind between two pieces.
+    fn currents(&mut self) -> &mut CurrentInput<'a>;
+}
+
+impl<'a, T, O> Resumable<'a, (T, O)> for Engine<'a>
+where
+    T: Trains + Clone + Send + Sync,
+    O: Observer + Clone + Send + Sync,
+{
+    fn advance_to(&mut self, until: u64, (trains, obs): &mut (T, O)) -> Result<()> {
+        self.advance(until, trains, obs)
+    }
+    fn currents(&mut self) -> &mut CurrentInput<'a> {
+        self.currents_mut()
+    }
+}
+
+/// Advance `engine` with `carry` to step `fork`, then, for each generator list of `gens`, a
+/// clone of both on that list's currents to `n_steps`, handed to `finish`; the results in list
+/// order. The suffixes run in parallel.
+pub fn continue_each<'a, C, E, R>(
+    mut engine: E,
+    mut carry: C,
+    fork: u64,
+    n_steps: u64,
+    gens: &'a [Vec<StepCurrent>],
+    finish: impl Fn(E, C) -> Result<R> + Sync,
+) -> Result<Vec<R>>
+where
+    E: Resumable<'a, C>,
+    C: Clone + Send + Sync,
+    R: Send,
+{
+    engine.advance_to(fork, &mut carry)?;
+    gens.par_iter()
+        .map(|g| {
+            let (mut e, mut c) = (engine.clone(), carry.clone());
+            let currents = e.currents().rebind(g).ok_or_else(|| Error::numerical("spiking fork", "the run's currents cannot be rebound"))?;
+            *e.currents() = currents;
+            e.advance_to(n_steps, &mut c)?;
+            finish(e, c)
+        })
+        .collect()
+}
 
 /// Simulate `n_steps` of `net` once per generator list of `gens`, each from the same initial
 /// state, noise trains `trains` and observer `obs`; the runs' outcomes and observers in list
@@ -30,20 +83,11 @@ where
     let Some(first) = gens.first() else {
         return Ok(vec![]);
     };
+    if let Some(g) = gens.iter().find(|g| g.len() != net.n_gens) {
+        return Err(Error::param("generators", g.len(), &format!("{} step current generators", net.n_gens)));
+    }
     let fork = gens[1..].iter().map(|g| first_divergence(&net.currents, first, g)).min().unwrap_or(u64::MAX).min(n_steps);
-    let (mut trains, mut obs) = (trains.clone(), obs.clone());
-    let mut engine = start(simd, net, n_steps, first, &mut trains)?;
-    engine.advance(fork, &mut trains, &mut obs)?;
-    gens.par_iter()
-        .map(|g| {
-            if g.len() != net.n_gens {
-                return Err(Error::param("generators", g.len(), &format!("{} step current generators", net.n_gens)));
-            }
-            let (mut e, mut t, mut o) = (engine.clone(), trains.clone(), obs.clone());
-            let currents = e.currents_mut().rebind(g).ok_or_else(|| Error::numerical("spiking fork", "the run's currents cannot be rebound"))?;
-            *e.currents_mut() = currents;
-            e.advance(n_steps, &mut t, &mut o)?;
-            Ok((e.finish(), o))
-        })
-        .collect()
+    let mut trains = trains.clone();
+    let engine = start(simd, net, n_steps, first, &mut trains)?;
+    continue_each(engine, (trains, obs.clone()), fork, n_steps, gens, |e, (_, o)| Ok((e.finish(), o)))
 }

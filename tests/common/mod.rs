@@ -12,6 +12,8 @@
 
 #![allow(dead_code)]
 
+pub mod inputs;
+
 use std::ops::Range;
 
 use ndarray::{Array2, ArrayView2};

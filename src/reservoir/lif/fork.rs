@@ -6,14 +6,13 @@
 //! path (its spike draws follow the inputs sample by sample): `run_forked` returns `None`.
 
 use ndarray::{Array2, ArrayView2};
-use rayon::prelude::*;
-
 use super::engine::Engine;
 use super::params::LifState;
 use super::{generators, Lif, VmSampler};
 use crate::error::{Error, Result};
 use crate::reservoir::{Ops, Run};
 use crate::snn::current_input::{first_divergence, CurrentInput};
+use crate::snn::fork::{self, Resumable};
 use crate::snn::liquid_state::LiquidState;
 use crate::snn::sim::Observer;
 use crate::snn::step_current::StepCurrent;
@@ -49,24 +48,27 @@ impl Lif {
     #[allow(clippy::too_many_arguments)]
     fn continue_each<O: Observer + Clone + Send + Sync>(
         &self,
-        mut engine: Engine<'_>,
-        mut obs: O,
+        engine: Engine<'_>,
+        obs: O,
         fork: u64,
         n_steps: u64,
         gens: &[Vec<StepCurrent>],
         n: usize,
         states: impl Fn(O) -> Vec<f64> + Sync,
     ) -> Result<Vec<Run>> {
-        engine.advance(fork, &mut obs);
-        gens.par_iter()
-            .map(|g| {
-                let (mut e, mut o) = (engine.clone(), obs.clone());
-                let currents = e.currents_mut().rebind(g).ok_or_else(|| Error::numerical("lif fork", "the run's currents cannot be rebound"))?;
-                *e.currents_mut() = currents;
-                e.advance(n_steps, &mut o);
-                let states = Array2::from_shape_vec((n, self.net.n), states(o)).map_err(|err| Error::numerical("lif states", err.to_string()))?;
-                Ok(Run { states, ops: Ops { synaptic_events: e.events, neuron_updates: self.net.n as u64 * n_steps, multiply_adds: 0 } })
-            })
-            .collect()
+        fork::continue_each(engine, obs, fork, n_steps, gens, |e, o| {
+            let states = Array2::from_shape_vec((n, self.net.n), states(o)).map_err(|err| Error::numerical("lif states", err.to_string()))?;
+            Ok(Run { states, ops: Ops { synaptic_events: e.events, neuron_updates: self.net.n as u64 * n_steps, multiply_adds: 0 } })
+        })
+    }
+}
+
+impl<'a, O: Observer + Clone + Send + Sync> Resumable<'a, O> for Engine<'a> {
+    fn advance_to(&mut self, until: u64, obs: &mut O) -> Result<()> {
+        self.advance(until, obs);
+        Ok(())
+    }
+    fn currents(&mut self) -> &mut CurrentInput<'a> {
+        self.currents_mut()
     }
 }
