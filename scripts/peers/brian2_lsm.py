@@ -43,6 +43,8 @@ import tempfile
 
 import numpy as np
 
+from export_dir import ExportDir, LsmProtocol
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -53,18 +55,17 @@ def main():
 
     import brian2 as b2
 
-    meta = json.load(open(os.path.join(d, "meta.json")))
-    p = meta["args"]
-    h = float(p.get("resolution", 0.1))
-    X = np.loadtxt(os.path.join(d, "input.csv"), delimiter=",", ndmin=2)
+    ex = ExportDir(d, "lsm")
+    meta, X, proto = ex.meta, ex.inputs, LsmProtocol(ex.meta)
+    p = proto.args
+    h = proto.h
     n_pat, n_ch = X.shape
-    t0 = float(meta.get("t0_ms", 0.1))
-    stim_i, stim_l = float(p["stim_interval"]), float(p["stim_length"])
-    gen_delay = float(p.get("gen_delay", 1.0))
-    hold = p.get("gap", "zero") == "hold"
-    t_sim = float(meta["t_sim_ms"])
+    t0, stim_i, stim_l = proto.t0, proto.stim_interval, proto.stim_length
+    gen_delay = proto.gen_delay
+    hold = proto.hold
+    t_sim = proto.t_sim
     n_steps = int(round(t_sim / h))
-    izh = meta["izhikevich"]
+    izh = proto.izh
     n_e, n_i = int(meta["n_exc"]), int(meta["n_inh"])
     n_liq = n_e + n_i
 
@@ -122,7 +123,7 @@ def main():
     du/dt = a*(b*v - u) / ms : 1
     I : 1
     """
-    u0 = 0.0 if p.get("u_init", "nest3") == "nest2" else -13.0
+    u0 = 0.0 if proto.u_init_nest2 else -13.0
     Igen = b2.TimedArray(cur, dt=h * ms)
     enc = b2.NeuronGroup(n_ch, eqs.replace("I : 1", "I = Igen(t, i) : 1"), threshold="v >= 30", reset="v = c; u += d",
                          method="euler", namespace=dict(ns, Igen=Igen))

@@ -13,7 +13,6 @@ each readout), connections_final.csv (tsodyks u, x, y after the run) and nest_ti
 an earlier run, or reports the missing file).
 """
 import argparse
-import csv
 import json
 import os
 import resource
@@ -22,10 +21,7 @@ import time
 import numpy as np
 import nest
 
-
-def rows(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+from export_dir import ExportDir
 
 
 def main():
@@ -34,17 +30,16 @@ def main():
     ap.add_argument("--no-vm", action="store_true")
     args = ap.parse_args()
     d = args.dir
-    meta = json.load(open(os.path.join(d, "meta.json")))
-    assert meta["kind"] == "lif", "not a lif directory"
+    ex = ExportDir(d, "lif")
+    meta, X = ex.meta, ex.inputs
     h = float(meta["resolution"])
-    X = np.loadtxt(os.path.join(d, "input.csv"), delimiter=",", ndmin=2)
     n_pat, n_in = X.shape
     on, iv, first = int(meta["onset_step"]), int(meta["interval_steps"]), int(meta["first_readout_step"])
     n_steps = int(meta["n_steps"])
     nrn = meta["neuron"]
-    neurons = rows(os.path.join(d, "neurons.csv"))
-    conns = rows(os.path.join(d, "connections.csv"))
-    currents = rows(os.path.join(d, "currents.csv"))
+    neurons = ex.rows("neurons.csv")
+    conns = ex.rows("connections.csv")
+    currents = ex.rows("currents.csv")
 
     nest.ResetKernel()
     nest.set_verbosity("M_ERROR")
@@ -57,7 +52,7 @@ def main():
     if poisson:
         # one spike_generator per channel; a stamp s is the grid time s·h (emitted in step s − 1)
         stamps = [[] for _ in range(n_in)]
-        for r in rows(os.path.join(d, "input_spikes.csv")):
+        for r in ex.rows("input_spikes.csv"):
             stamps[int(r["gen"])].append(int(r["stamp"]))
         gens = nest.Create("spike_generator", n_in)
         for c in range(n_in):

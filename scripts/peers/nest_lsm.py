@@ -22,10 +22,7 @@ import time
 import numpy as np
 import nest
 
-
-def read_connections(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+from export_dir import ExportDir, LsmProtocol
 
 
 def main():
@@ -34,19 +31,18 @@ def main():
     ap.add_argument("--noise", choices=["replay", "poisson"], default="replay")
     args = ap.parse_args()
     d = args.dir
-    meta = json.load(open(os.path.join(d, "meta.json")))
-    p = meta["args"]
-    h = float(p.get("resolution", 0.1))
-    X = np.loadtxt(os.path.join(d, "input.csv"), delimiter=",", ndmin=2)
+    ex = ExportDir(d, "lsm")
+    meta, X, proto = ex.meta, ex.inputs, LsmProtocol(ex.meta)
+    p = proto.args
+    h = proto.h
     n_pat = X.shape[0]
-    t0 = float(meta.get("t0_ms", 0.1))
-    stim_i, stim_l, rd = float(p["stim_interval"]), float(p["stim_length"]), float(p["readout_delay"])
+    t0, stim_i, stim_l, rd = proto.t0, proto.stim_interval, proto.stim_length, float(p["readout_delay"])
     tau = float(p["tau"])
     window = float(meta.get("readout_window_ms") or 3 * tau)
-    t_sim = float(meta["t_sim_ms"])
-    izh = meta["izhikevich"]
+    t_sim = proto.t_sim
+    izh = proto.izh
 
-    conns = read_connections(os.path.join(d, "connections.csv"))
+    conns = ex.rows("connections.csv")
     labels = sorted({c["pre"] for c in conns} | {c["post"] for c in conns})
     def count(prefix):
         return len([l for l in labels if l.startswith(prefix) and l[len(prefix):].isdigit()])
@@ -60,12 +56,12 @@ def main():
     enc = nest.Create("izhikevich", n_enc, params=neuron)
     exc = nest.Create("izhikevich", n_e, params=neuron)
     inh = nest.Create("izhikevich", n_i, params=neuron) if n_i else None
-    if p.get("u_init", "nest3") == "nest2":
+    if proto.u_init_nest2:
         for pop in (enc, exc, inh):
             if pop is not None:
                 pop.U_m = 0.0
     gens = nest.Create("step_current_generator", n_enc)
-    hold = p.get("gap", "zero") == "hold"
+    hold = proto.hold
     for c in range(n_enc):
         times, values = [], []
         for k in range(n_pat):
