@@ -13,6 +13,16 @@
 //! Friction patches: the plane is tiled with squares of `size_m`; tile (i, j) has the friction
 //! coefficient μ_ij = lo + (hi − lo)·u_ij, u_ij uniform from a hash of (seed, i, j). A foot
 //! touching tile (i, j) gets min(μ_foot, μ_ij) (the same min rule as the uniform ground).
+//!
+//! Link pairs: the links only *detect* the ground (robot.rs), yet rapier computes a contact
+//! manifold for every link whose bounding box overlaps the ground's, which on rough ground means
+//! capsule–triangle tests for every heightfield cell under a tibia. [`GroundHooks`] skips a link
+//! pair when the link is provably clear of the ground by more than [`LINK_GAP_M`]
+//! ([`Surface::clear_of`]: every capsule point above the plane, or above the highest heightfield
+//! vertex within that distance around it, by more than the gap); rapier then computes no
+//! manifold for it. A skipped pair has no contact points (the gap exceeds rapier's prediction
+//! distance), links take no impulses (their solver groups are empty), and the diagnostics count
+//! only penetrating points, so the physics and the link-contact count are unchanged.
 
 use std::f64::consts::{PI, TAU};
 
@@ -72,15 +82,71 @@ impl FrictionPatches {
     }
 }
 
-/// The physics hook that applies friction patches.
+/// A link pair is skipped when the link is clear of the ground by more than this, m (more than
+/// rapier's contact prediction distance, 2 mm at the default length unit).
+pub const LINK_GAP_M: f32 = 0.005;
+
+/// Where the ground's surface is, for [`Surface::clear_of`].
+#[derive(Debug, Clone)]
+pub enum Surface {
+    /// The plane through the origin with unit normal `normal` (flat ground and slopes).
+    Plane { normal: Vec3 },
+    /// The heightfield's vertices: height `heights[i + j·ny]` at world x = x0 + j·cell,
+    /// y = y0 − i·cell (j < nx, i < ny); between vertices the surface interpolates them, so it
+    /// never rises above the highest vertex of its cell.
+    Grid { x0: f32, y0: f32, cell: f32, nx: usize, ny: usize, heights: Vec<f32> },
+}
+
+impl Surface {
+    /// Whether every point of the capsule with segment `a`–`b` and radius `r` (world frame) is
+    /// more than `gap` from the ground. Conservative: `false` whenever it cannot tell (a capsule
+    /// reaching beyond the heightfield).
+    pub fn clear_of(&self, a: Vec3, b: Vec3, r: f32, gap: f32) -> bool {
+        match self {
+            // a capsule's lowest point over a plane is at one end of its segment
+            Surface::Plane { normal } => normal.dot(a).min(normal.dot(b)) - r > gap,
+            Surface::Grid { x0, y0, cell, nx, ny, heights } => {
+                // any ground point within `gap` of the capsule lies over this box
+                let reach = Vec3::splat(r + gap);
+                let (lo, hi) = (a.min(b) - reach, a.max(b) + reach);
+                let (j0, j1) = (((lo.x - x0) / cell).floor(), ((hi.x - x0) / cell).ceil());
+                let (i0, i1) = (((y0 - hi.y) / cell).floor(), ((y0 - lo.y) / cell).ceil());
+                if !(j0 >= 0.0 && i0 >= 0.0 && j1 < *nx as f32 && i1 < *ny as f32) {
+                    return false;
+                }
+                let (j0, j1, i0, i1) = (j0 as usize, j1 as usize, i0 as usize, i1 as usize);
+                let top = (j0..=j1).flat_map(|j| heights[i0 + j * ny..=i1 + j * ny].iter()).fold(f32::NEG_INFINITY, |m, &h| m.max(h));
+                a.z.min(b.z) - r - top > gap
+            }
+        }
+    }
+}
+
+/// The physics hook that applies friction patches and skips link pairs clear of the ground.
 pub struct GroundHooks {
     /// The patches and the run's seed, if any.
     pub patches: Option<(FrictionPatches, u64)>,
     /// The feet's friction coefficient.
     pub foot_friction: f64,
+    /// The ground collider and its surface.
+    pub ground: (ColliderHandle, Surface),
 }
 
 impl PhysicsHooks for GroundHooks {
+    fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
+        let (ground, surface) = &self.ground;
+        let other = if context.collider1 == *ground { context.collider2 } else { context.collider1 };
+        if let Some(co) = context.colliders.get(other) {
+            if let Some(c) = co.shape().as_capsule() {
+                let pose = co.position();
+                if surface.clear_of(pose.transform_point(c.segment.a), pose.transform_point(c.segment.b), c.radius, LINK_GAP_M) {
+                    return None;
+                }
+            }
+        }
+        Some(SolverFlags::default())
+    }
+
     fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
         let Some((patches, seed)) = self.patches else { return };
         let Some(m) = context.rigid_mut() else { return };
@@ -123,16 +189,16 @@ impl RoughSurface {
     }
 }
 
-/// The ground collider for `terrain`, on a fixed body; `length_m` is how far along +x the
-/// robot may walk (rough ground only).
-pub fn build(world: &mut PhysicsWorld, terrain: Terrain, seed: u64, length_m: f64, friction: f64, groups: (InteractionGroups, InteractionGroups)) -> ColliderHandle {
+/// The ground collider for `terrain`, on a fixed body, and its surface; `length_m` is how far
+/// along +x the robot may walk (rough ground only).
+pub fn build(world: &mut PhysicsWorld, terrain: Terrain, seed: u64, length_m: f64, friction: f64, groups: (InteractionGroups, InteractionGroups)) -> (ColliderHandle, Surface) {
     let with = |b: ColliderBuilder| {
         b.friction(friction as f32)
             .friction_combine_rule(CoefficientCombineRule::Min)
             .restitution(0.0)
             .collision_groups(groups.0)
             .solver_groups(groups.1)
-            .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
+            .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS | ActiveHooks::FILTER_CONTACT_PAIRS)
     };
     match terrain {
         Terrain::Rough { bump_height_m } => {
@@ -152,18 +218,19 @@ pub fn build(world: &mut PhysicsWorld, terrain: Terrain, seed: u64, length_m: f6
                     data[i + j * ny] = surface.height(x, -lz) as Real;
                 }
             }
+            let surface = Surface::Grid { x0: (cx - 0.5 * sx) as f32, y0: (0.5 * sy) as f32, cell: ROUGH_CELL_M as f32, nx, ny, heights: data.clone() };
             let heights = rapier3d::parry::utils::Array2::new(ny, nx, data);
             let body = world.insert_body(RigidBodyBuilder::fixed().pose(Pose::from_parts(
                 Vec3::new(cx as f32, 0.0, 0.0),
                 Rotation::from_axis_angle(Vec3::X, (PI / 2.0) as f32),
             )));
-            world.insert_collider(with(ColliderBuilder::heightfield(heights, Vec3::new(sx as f32, 1.0, sy as f32))), Some(body))
+            (world.insert_collider(with(ColliderBuilder::heightfield(heights, Vec3::new(sx as f32, 1.0, sy as f32))), Some(body)), surface)
         }
         _ => {
             // A thick box whose top face is the plane through the origin.
             let rot = Rotation::from_axis_angle(Vec3::Y, terrain.pitch_about_y() as f32);
             let body = world.insert_body(RigidBodyBuilder::fixed().pose(Pose::from_parts(rot * Vec3::new(0.0, 0.0, -0.5), rot)));
-            world.insert_collider(with(ColliderBuilder::cuboid(200.0, 20.0, 0.5)), Some(body))
+            (world.insert_collider(with(ColliderBuilder::cuboid(200.0, 20.0, 0.5)), Some(body)), Surface::Plane { normal: rot * Vec3::Z })
         }
     }
 }
@@ -176,6 +243,90 @@ pub fn rough_extent(length_m: f64) -> ([f64; 2], f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::SeedableRng;
+
+    /// The least of a convex function on [0, 1] (golden-section search, to f32 precision).
+    fn convex_min(f: impl Fn(f32) -> f32) -> f32 {
+        let g = 0.618_034f32;
+        let (mut lo, mut hi) = (0.0f32, 1.0f32);
+        for _ in 0..40 {
+            let (t1, t2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if f(t1) <= f(t2) {
+                hi = t2;
+            } else {
+                lo = t1;
+            }
+        }
+        f(0.5 * (lo + hi)).min(f(0.0)).min(f(1.0))
+    }
+
+    /// The capsule–ground distance computed independently of [`Surface`]: along the segment,
+    /// the distance of its point to a convex piece of the ground (the cuboid, or each heightfield
+    /// triangle within 5 cm) is a convex function, minimised by golden-section search with
+    /// parry's point projection; the least over the pieces, minus the radius. (parry's own
+    /// capsule–triangle `distance` returned 0 for a capsule 6.7 mm above a triangle, and it has
+    /// no capsule–heightfield distance.)
+    fn distance_to_ground(ground: &Collider, capsule: &Capsule) -> f32 {
+        use rapier3d::parry::bounding_volume::Aabb;
+        use rapier3d::parry::query::PointQuery;
+        let to_local = ground.position().inverse();
+        let (a, b) = (to_local.transform_point(capsule.segment.a), to_local.transform_point(capsule.segment.b));
+        let along = |shape: &dyn PointQuery| convex_min(|t| {
+            let p = a.lerp(b, t);
+            (shape.project_local_point(p, true).point - p).length()
+        });
+        let mut best = f32::INFINITY;
+        if let Some(hf) = ground.shape().as_heightfield() {
+            let reach = Vec3::splat(capsule.radius + 0.05);
+            hf.map_elements_in_local_aabb(&Aabb::new(a.min(b) - reach, a.max(b) + reach), &mut |_, tri| best = best.min(along(tri)));
+        } else {
+            best = along(ground.shape().as_cuboid().expect("flat ground is a cuboid"));
+        }
+        best - capsule.radius
+    }
+
+    /// Against the capsule–ground distance computed independently (`distance_to_ground`), on
+    /// the built colliders (rough ground and a slope): a capsule judged clear is always farther than the gap, and the test is not
+    /// vacuous (capsules both clear and in reach occur, and most capsules well clear are judged so).
+    #[test]
+    fn clear_of_never_skips_a_capsule_within_the_gap() {
+        for terrain in [Terrain::ROUGH, Terrain::DOWNHILL] {
+            let mut world = PhysicsWorld::new();
+            let groups = (InteractionGroups::all(), InteractionGroups::all());
+            let (h, surface) = build(&mut world, terrain, 3, 4.0, 0.8, groups);
+            let ground = &world.colliders[h];
+            let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+            let (mut clear, mut near, mut well_clear, mut well_clear_seen) = (0, 0, 0, 0);
+            for _ in 0..4000 {
+                let (x, y) = (r.random_range(-1.5..5.5f32), r.random_range(-0.5..0.5f32));
+                let ground_z = match terrain {
+                    Terrain::Rough { .. } => 0.0,
+                    _ => -x * (terrain.pitch_about_y() as f32).tan(),
+                };
+                let centre = Vec3::new(x, y, ground_z + r.random_range(-0.01..0.06f32));
+                let dir = Vec3::new(r.random_range(-1.0..1.0), r.random_range(-1.0..1.0), r.random_range(-1.0..1.0)).normalize_or(Vec3::Z);
+                let half = r.random_range(0.005..0.05f32);
+                let radius = r.random_range(0.004..0.015f32);
+                let (a, b) = (centre - half * dir, centre + half * dir);
+                let capsule = Capsule::new(a, b, radius);
+                let d = distance_to_ground(ground, &capsule);
+                let judged = surface.clear_of(a, b, radius, LINK_GAP_M);
+                if judged {
+                    clear += 1;
+                    assert!(d > LINK_GAP_M, "{terrain:?}: capsule {a:?}–{b:?} r {radius} judged clear at distance {d}");
+                }
+                if d <= LINK_GAP_M {
+                    near += 1;
+                }
+                if d > 0.03 {
+                    well_clear_seen += 1;
+                    well_clear += judged as usize;
+                }
+            }
+            assert!(clear > 400 && near > 400, "{terrain:?}: {clear} clear, {near} within the gap");
+            assert!(well_clear as f64 > 0.8 * well_clear_seen as f64, "{terrain:?}: only {well_clear} of {well_clear_seen} capsules 3 cm clear judged clear");
+        }
+    }
 
     #[test]
     fn rough_surface_has_the_set_rms_and_a_level_start() {

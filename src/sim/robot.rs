@@ -18,8 +18,9 @@
 //!
 //! Collision: only feet and ground produce contact forces (solver groups); the other links
 //! still *detect* contact with the ground (collision groups), so a link that reaches the
-//! ground is reported by the diagnostics instead of silently carrying load. The robot's own
-//! links never interact with each other.
+//! ground is reported by the diagnostics instead of silently carrying load (a link provably
+//! clear of the ground is not even tested, `ground::GroundHooks`). The robot's own links never
+//! interact with each other.
 
 use rapier3d::prelude::*;
 
@@ -64,6 +65,8 @@ pub struct Robot {
     pub link_colliders: Vec<ColliderHandle>,
     /// The ground collider.
     pub ground: ColliderHandle,
+    /// The ground's surface (for the link pairs' separation test, ground.rs).
+    pub surface: ground::Surface,
     /// Total mass including payload, kg.
     pub mass_kg: f64,
 }
@@ -91,7 +94,7 @@ pub fn nominal_height(p: &SimParams) -> f64 {
 pub fn build(world: &mut PhysicsWorld, p: &SimParams, terrain: Terrain, seed: u64, length_m: f64, payload_kg: f64, ground_friction: f64, clearance: f64) -> Robot {
     let rot = Rotation::from_axis_angle(Vec3::Y, terrain.pitch_about_y() as f32);
     let frame = |v: Vec3| rot * v;
-    let ground = ground::build(
+    let (ground, surface) = ground::build(
         world,
         terrain,
         seed,
@@ -164,5 +167,5 @@ pub fn build(world: &mut PhysicsWorld, p: &SimParams, terrain: Terrain, seed: u6
         LegHandles { links: [hip_b, femur_b, tibia_b], joints: [j1, j2, j3], parents: [trunk, hip_b, femur_b], foot_local: foot - knee, foot_collider }
     });
     let mass_kg = p.robot_mass_kg() + payload_kg;
-    Robot { trunk, legs, link_colliders, ground, mass_kg }
+    Robot { trunk, legs, link_colliders, ground, surface, mass_kg }
 }
