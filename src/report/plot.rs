@@ -56,7 +56,7 @@ pub fn log_ticks(lo: f64, hi: f64, marks: &[f64]) -> Vec<f64> {
 /// scientific notation ("2e-3", "1.5e5").
 pub fn tick_label(v: &f64) -> String {
     let v = *v;
-    if v >= 1.0 && v < 1e5 && (v - v.round()).abs() < 1e-9 * v.max(1.0) {
+    if (1.0..1e5).contains(&v) && (v - v.round()).abs() < 1e-9 * v.max(1.0) {
         format!("{:.0}", v)
     } else {
         let s = format!("{:.1e}", v);

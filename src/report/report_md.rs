@@ -176,6 +176,6 @@ pub fn summary(ctx: &Ctx, t1: &[Cell]) -> String {
     if !baselines.is_empty() {
         let _ = write!(out, "The non-reservoir baselines ({}) show how much of the accuracy needs no reservoir at all; a reservoir that does not beat them adds cost without benefit. ", baselines.join(", "));
     }
-    let _ = write!(out, "These are simulated datasets of this repository, not the paper's Lilibot data; absolute values are not expected to match the paper's.\n");
+    let _ = writeln!(out, "These are simulated datasets of this repository, not the paper's Lilibot data; absolute values are not expected to match the paper's.");
     out
 }

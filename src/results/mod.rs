@@ -91,6 +91,12 @@ impl Role {
     }
 }
 
+/// The `kind` of a reference row: a readout on features that are not a reservoir's states
+/// (the "gait phase only" row, docs/protocol.md §13), written beside the models' rows.
+pub const REFERENCE_KIND: &str = "reference";
+/// The model name of the gait-phase-only reference rows (docs/protocol.md §13).
+pub const PHASE_ONLY: &str = "gait_phase_only";
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -111,9 +117,3 @@ mod tests {
         assert_eq!(names, crate::results::store::PARTS);
     }
 }
-
-/// The `kind` of a reference row: a readout on features that are not a reservoir's states
-/// (the "gait phase only" row, docs/protocol.md §13), written beside the models' rows.
-pub const REFERENCE_KIND: &str = "reference";
-/// The model name of the gait-phase-only reference rows (docs/protocol.md §13).
-pub const PHASE_ONLY: &str = "gait_phase_only";

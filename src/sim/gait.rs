@@ -167,7 +167,7 @@ impl Gait {
         // foot position in the trunk frame (x forward, y left, z up), hip1 at (±hip_x, ±hip_y, 0)
         let foot = |l: usize| {
             let (x, z) = self.geom.forward(fb.joint_angles[3 * l + 1], fb.joint_angles[3 * l + 2]);
-            let (sx, sy) = (if l % 2 == 0 { 1.0 } else { -1.0 }, if l >= 2 { 1.0 } else { -1.0 });
+            let (sx, sy) = (if l.is_multiple_of(2) { 1.0 } else { -1.0 }, if l >= 2 { 1.0 } else { -1.0 });
             [sx * p.hip_x_m + x, sy * (p.hip_y_m + p.hip_lateral_offset_m), -p.hip_offset_m + z]
         };
         let (a, b) = (foot(f), foot(h));

@@ -266,7 +266,7 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
         if ground_contacts(&world, &robot, p.dt_s, &mut contact_sum) {
             diag.link_contact_steps += 1;
         }
-        if (step - warm_steps) % sps == 0 {
+        if (step - warm_steps).is_multiple_of(sps) {
             let s = window.take(cfg.sampling, &p.servo);
             for (i, v) in s.torque.iter().enumerate() {
                 torques[[k, i]] = if sigma > 0.0 { v + noise.sample(&mut noise_rng) } else { *v };

@@ -210,7 +210,7 @@ pub fn build(world: &mut PhysicsWorld, terrain: Terrain, seed: u64, length_m: f6
             let cx = 0.5 * (x0 + x0 + sx);
             // parry's heightfield is y-up with rows along its z and columns along its x; rotated by
             // +90° about x, its local (x, y, z) is world (x, −z, y) around the centre (cx, 0, 0).
-            let mut data = vec![0.0 as Real; nx * ny];
+            let mut data: Vec<Real> = vec![0.0; nx * ny];
             for j in 0..nx {
                 let x = cx - 0.5 * sx + j as f64 * ROUGH_CELL_M;
                 for i in 0..ny {

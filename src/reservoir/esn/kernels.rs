@@ -96,7 +96,7 @@ fn dense_block<const B: usize>(a: &[f64], ld: usize, i0: usize, x: &[f64], y: &m
 /// y += A·x with A stored by columns of length `ld` (≥ y.len(), a multiple of 8).
 #[inline(always)]
 fn dense_body(a: &[f64], ld: usize, x: &[f64], y: &mut [f64]) {
-    assert!(a.len() >= ld * x.len() && ld >= y.len() && ld % LANES == 0);
+    assert!(a.len() >= ld * x.len() && ld >= y.len() && ld.is_multiple_of(LANES));
     let mut i0 = 0;
     while i0 + BLOCK <= ld {
         dense_block::<BLOCK>(a, ld, i0, x, y);
