@@ -141,7 +141,7 @@ pub fn generate_with_diagnostics(cfg: &SimConfig, mut progress: impl FnMut(usize
     let friction = c.ground_friction.unwrap_or(p.ground_friction);
     let length = cfg.walk_length_m();
     let robot = robot::build(&mut world, p, cfg.terrain, cfg.seed, length, c.payload_kg, friction, CLEARANCE_M);
-    let hooks = GroundHooks { patches: c.friction_patches.map(|f| (f, cfg.seed)), foot_friction: p.foot_friction, ground: (robot.ground, robot.surface.clone()) };
+    let hooks = GroundHooks { patches: c.friction_patches.map(|f| (f, cfg.seed)), foot_friction: p.foot_friction, ground: robot.ground };
     let forward = Rotation::from_axis_angle(Vec3::Y, cfg.terrain.pitch_about_y() as f32) * Vec3::X;
 
     let mut gait = Gait::new(p);

@@ -18,7 +18,7 @@
 //! manifold for every link whose bounding box overlaps the ground's, which on rough ground means
 //! capsule–triangle tests for every heightfield cell under a tibia. [`GroundHooks`] skips a link
 //! pair when the link is provably clear of the ground by more than [`LINK_GAP_M`]
-//! ([`Surface::clear_of`]: every capsule point above the plane, or above the highest heightfield
+//! ([`clear_of`]: every capsule point above the plane, or above the highest heightfield
 //! vertex within that distance around it, by more than the gap); rapier then computes no
 //! manifold for it. A skipped pair has no contact points (the gap exceeds rapier's prediction
 //! distance), links take no impulses (their solver groups are empty), and the diagnostics count
@@ -86,40 +86,33 @@ impl FrictionPatches {
 /// rapier's contact prediction distance, 2 mm at the default length unit).
 pub const LINK_GAP_M: f32 = 0.005;
 
-/// Where the ground's surface is, for [`Surface::clear_of`].
-#[derive(Debug, Clone)]
-pub enum Surface {
-    /// The plane through the origin with unit normal `normal` (flat ground and slopes).
-    Plane { normal: Vec3 },
-    /// The heightfield's vertices: height `heights[i + j·ny]` at world x = x0 + j·cell,
-    /// y = y0 − i·cell (j < nx, i < ny); between vertices the surface interpolates them, so it
-    /// never rises above the highest vertex of its cell.
-    Grid { x0: f32, y0: f32, cell: f32, nx: usize, ny: usize, heights: Vec<f32> },
-}
-
-impl Surface {
-    /// Whether every point of the capsule with segment `a`–`b` and radius `r` (world frame) is
-    /// more than `gap` from the ground. Conservative: `false` whenever it cannot tell (a capsule
-    /// reaching beyond the heightfield).
-    pub fn clear_of(&self, a: Vec3, b: Vec3, r: f32, gap: f32) -> bool {
-        match self {
-            // a capsule's lowest point over a plane is at one end of its segment
-            Surface::Plane { normal } => normal.dot(a).min(normal.dot(b)) - r > gap,
-            Surface::Grid { x0, y0, cell, nx, ny, heights } => {
-                // any ground point within `gap` of the capsule lies over this box
-                let reach = Vec3::splat(r + gap);
-                let (lo, hi) = (a.min(b) - reach, a.max(b) + reach);
-                let (j0, j1) = (((lo.x - x0) / cell).floor(), ((hi.x - x0) / cell).ceil());
-                let (i0, i1) = (((y0 - hi.y) / cell).floor(), ((y0 - lo.y) / cell).ceil());
-                if !(j0 >= 0.0 && i0 >= 0.0 && j1 < *nx as f32 && i1 < *ny as f32) {
-                    return false;
-                }
-                let (j0, j1, i0, i1) = (j0 as usize, j1 as usize, i0 as usize, i1 as usize);
-                let top = (j0..=j1).flat_map(|j| heights[i0 + j * ny..=i1 + j * ny].iter()).fold(f32::NEG_INFINITY, |m, &h| m.max(h));
-                a.z.min(b.z) - r - top > gap
-            }
+/// Whether every point of the capsule with segment `a`–`b` and radius `r` (world frame) is more
+/// than `gap` from `ground`, the collider [`build`] made. Conservative: `false` whenever it
+/// cannot tell (a capsule reaching beyond the heightfield, another shape).
+pub fn clear_of(ground: &Collider, a: Vec3, b: Vec3, r: f32, gap: f32) -> bool {
+    // in the ground's frame: the box's top face is z = half height, the heightfield is y-up
+    let to_local = ground.position().inverse();
+    let (a, b) = (to_local.transform_point(a), to_local.transform_point(b));
+    if let Some(c) = ground.shape().as_cuboid() {
+        // a capsule's lowest point over a plane is at one end of its segment
+        return a.z.min(b.z) - c.half_extents.z - r > gap;
+    }
+    let Some(hf) = ground.shape().as_heightfield() else { return false };
+    // any ground point within `gap` of the capsule lies over this box, and the surface over a
+    // cell never rises above the cell's highest vertex
+    let reach = Vec3::splat(r + gap);
+    let ((i0, j0), (i1, j1)) = (hf.unclamped_cell_at_point(a.min(b) - reach), hf.unclamped_cell_at_point(a.max(b) + reach));
+    let heights = hf.heights();
+    if i0 < 0 || j0 < 0 || i1 + 1 >= heights.nrows() as isize || j1 + 1 >= heights.ncols() as isize {
+        return false;
+    }
+    let mut top = f32::NEG_INFINITY;
+    for j in j0 as usize..=j1 as usize + 1 {
+        for i in i0 as usize..=i1 as usize + 1 {
+            top = top.max(heights[(i, j)]);
         }
     }
+    a.y.min(b.y) - r - top * hf.scale().y > gap
 }
 
 /// The physics hook that applies friction patches and skips link pairs clear of the ground.
@@ -128,18 +121,17 @@ pub struct GroundHooks {
     pub patches: Option<(FrictionPatches, u64)>,
     /// The feet's friction coefficient.
     pub foot_friction: f64,
-    /// The ground collider and its surface.
-    pub ground: (ColliderHandle, Surface),
+    /// The ground collider.
+    pub ground: ColliderHandle,
 }
 
 impl PhysicsHooks for GroundHooks {
     fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
-        let (ground, surface) = &self.ground;
-        let other = if context.collider1 == *ground { context.collider2 } else { context.collider1 };
-        if let Some(co) = context.colliders.get(other) {
+        let other = if context.collider1 == self.ground { context.collider2 } else { context.collider1 };
+        if let (Some(ground), Some(co)) = (context.colliders.get(self.ground), context.colliders.get(other)) {
             if let Some(c) = co.shape().as_capsule() {
                 let pose = co.position();
-                if surface.clear_of(pose.transform_point(c.segment.a), pose.transform_point(c.segment.b), c.radius, LINK_GAP_M) {
+                if clear_of(ground, pose.transform_point(c.segment.a), pose.transform_point(c.segment.b), c.radius, LINK_GAP_M) {
                     return None;
                 }
             }
@@ -189,9 +181,9 @@ impl RoughSurface {
     }
 }
 
-/// The ground collider for `terrain`, on a fixed body, and its surface; `length_m` is how far
-/// along +x the robot may walk (rough ground only).
-pub fn build(world: &mut PhysicsWorld, terrain: Terrain, seed: u64, length_m: f64, friction: f64, groups: (InteractionGroups, InteractionGroups)) -> (ColliderHandle, Surface) {
+/// The ground collider for `terrain`, on a fixed body; `length_m` is how far along +x the
+/// robot may walk (rough ground only).
+pub fn build(world: &mut PhysicsWorld, terrain: Terrain, seed: u64, length_m: f64, friction: f64, groups: (InteractionGroups, InteractionGroups)) -> ColliderHandle {
     let with = |b: ColliderBuilder| {
         b.friction(friction as f32)
             .friction_combine_rule(CoefficientCombineRule::Min)
@@ -218,19 +210,18 @@ pub fn build(world: &mut PhysicsWorld, terrain: Terrain, seed: u64, length_m: f6
                     data[i + j * ny] = surface.height(x, -lz) as Real;
                 }
             }
-            let surface = Surface::Grid { x0: (cx - 0.5 * sx) as f32, y0: (0.5 * sy) as f32, cell: ROUGH_CELL_M as f32, nx, ny, heights: data.clone() };
             let heights = rapier3d::parry::utils::Array2::new(ny, nx, data);
             let body = world.insert_body(RigidBodyBuilder::fixed().pose(Pose::from_parts(
                 Vec3::new(cx as f32, 0.0, 0.0),
                 Rotation::from_axis_angle(Vec3::X, (PI / 2.0) as f32),
             )));
-            (world.insert_collider(with(ColliderBuilder::heightfield(heights, Vec3::new(sx as f32, 1.0, sy as f32))), Some(body)), surface)
+            world.insert_collider(with(ColliderBuilder::heightfield(heights, Vec3::new(sx as f32, 1.0, sy as f32))), Some(body))
         }
         _ => {
             // A thick box whose top face is the plane through the origin.
             let rot = Rotation::from_axis_angle(Vec3::Y, terrain.pitch_about_y() as f32);
             let body = world.insert_body(RigidBodyBuilder::fixed().pose(Pose::from_parts(rot * Vec3::new(0.0, 0.0, -0.5), rot)));
-            (world.insert_collider(with(ColliderBuilder::cuboid(200.0, 20.0, 0.5)), Some(body)), Surface::Plane { normal: rot * Vec3::Z })
+            world.insert_collider(with(ColliderBuilder::cuboid(200.0, 20.0, 0.5)), Some(body))
         }
     }
 }
@@ -260,7 +251,7 @@ mod tests {
         f(0.5 * (lo + hi)).min(f(0.0)).min(f(1.0))
     }
 
-    /// The capsule–ground distance computed independently of [`Surface`]: along the segment,
+    /// The capsule–ground distance computed independently of [`clear_of`]: along the segment,
     /// the distance of its point to a convex piece of the ground (the cuboid, or each heightfield
     /// triangle within 5 cm) is a convex function, minimised by golden-section search with
     /// parry's point projection; the least over the pieces, minus the radius. (parry's own
@@ -293,7 +284,7 @@ mod tests {
         for terrain in [Terrain::ROUGH, Terrain::DOWNHILL] {
             let mut world = PhysicsWorld::new();
             let groups = (InteractionGroups::all(), InteractionGroups::all());
-            let (h, surface) = build(&mut world, terrain, 3, 4.0, 0.8, groups);
+            let h = build(&mut world, terrain, 3, 4.0, 0.8, groups);
             let ground = &world.colliders[h];
             let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(11);
             let (mut clear, mut near, mut well_clear, mut well_clear_seen) = (0, 0, 0, 0);
@@ -310,7 +301,7 @@ mod tests {
                 let (a, b) = (centre - half * dir, centre + half * dir);
                 let capsule = Capsule::new(a, b, radius);
                 let d = distance_to_ground(ground, &capsule);
-                let judged = surface.clear_of(a, b, radius, LINK_GAP_M);
+                let judged = clear_of(ground, a, b, radius, LINK_GAP_M);
                 if judged {
                     clear += 1;
                     assert!(d > LINK_GAP_M, "{terrain:?}: capsule {a:?}–{b:?} r {radius} judged clear at distance {d}");

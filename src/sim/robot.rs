@@ -65,8 +65,6 @@ pub struct Robot {
     pub link_colliders: Vec<ColliderHandle>,
     /// The ground collider.
     pub ground: ColliderHandle,
-    /// The ground's surface (for the link pairs' separation test, ground.rs).
-    pub surface: ground::Surface,
     /// Total mass including payload, kg.
     pub mass_kg: f64,
 }
@@ -94,7 +92,7 @@ pub fn nominal_height(p: &SimParams) -> f64 {
 pub fn build(world: &mut PhysicsWorld, p: &SimParams, terrain: Terrain, seed: u64, length_m: f64, payload_kg: f64, ground_friction: f64, clearance: f64) -> Robot {
     let rot = Rotation::from_axis_angle(Vec3::Y, terrain.pitch_about_y() as f32);
     let frame = |v: Vec3| rot * v;
-    let (ground, surface) = ground::build(
+    let ground = ground::build(
         world,
         terrain,
         seed,
@@ -167,5 +165,5 @@ pub fn build(world: &mut PhysicsWorld, p: &SimParams, terrain: Terrain, seed: u6
         LegHandles { links: [hip_b, femur_b, tibia_b], joints: [j1, j2, j3], parents: [trunk, hip_b, femur_b], foot_local: foot - knee, foot_collider }
     });
     let mass_kg = p.robot_mass_kg() + payload_kg;
-    Robot { trunk, legs, link_colliders, ground, surface, mass_kg }
+    Robot { trunk, legs, link_colliders, ground, mass_kg }
 }

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 
 use super::current_input::{first_divergence, CurrentInput};
 use super::engine::Engine;
-use super::network::Network;
+use super::network::{CurrentConn, Network};
 use super::poisson::Trains;
 use super::sim::{start, Observer, Outcome};
 use super::step_current::StepCurrent;
@@ -42,6 +42,13 @@ where
     fn currents(&mut self) -> &mut CurrentInput<'a> {
         self.currents_mut()
     }
+}
+
+/// The steps every run on one of `gens` shares with the run on the first (at most `n_steps`):
+/// the earliest [`first_divergence`] of the others from the first.
+pub fn shared_steps(conns: &[CurrentConn], gens: &[Vec<StepCurrent>], n_steps: u64) -> u64 {
+    let Some((first, rest)) = gens.split_first() else { return n_steps };
+    rest.iter().map(|g| first_divergence(conns, first, g)).min().unwrap_or(u64::MAX).min(n_steps)
 }
 
 /// Advance `engine` with `carry` to step `fork`, then, for each generator list of `gens`, a
@@ -86,7 +93,7 @@ where
     if let Some(g) = gens.iter().find(|g| g.len() != net.n_gens) {
         return Err(Error::param("generators", g.len(), &format!("{} step current generators", net.n_gens)));
     }
-    let fork = gens[1..].iter().map(|g| first_divergence(&net.currents, first, g)).min().unwrap_or(u64::MAX).min(n_steps);
+    let fork = shared_steps(&net.currents, gens, n_steps);
     let mut trains = trains.clone();
     let engine = start(simd, net, n_steps, first, &mut trains)?;
     continue_each(engine, (trains, obs.clone()), fork, n_steps, gens, |e, (_, o)| Ok((e.finish(), o)))

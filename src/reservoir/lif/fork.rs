@@ -1,5 +1,5 @@
 //! Shared-prefix runs of the liquid with current input ([`crate::reservoir::Reservoir::run_forked`]):
-//! the inputs' step current generators agree up to [`first_divergence`], so the engine runs that
+//! the inputs' step current generators agree up to [`fork::shared_steps`], so the engine runs that
 //! prefix once and each input goes on from a clone of it with its own generators
 //! ([`CurrentInput::rebind`]); the engine advanced in pieces does exactly the operations of the
 //! uncut run, so every run is bit for bit [`Lif::simulate_with`]'s. Poisson input has no shared
@@ -11,7 +11,7 @@ use super::params::LifState;
 use super::{generators, Lif, VmSampler};
 use crate::error::{Error, Result};
 use crate::reservoir::{Ops, Run};
-use crate::snn::current_input::{first_divergence, CurrentInput};
+use crate::snn::current_input::CurrentInput;
 use crate::snn::fork::{self, Resumable};
 use crate::snn::liquid_state::LiquidState;
 use crate::snn::sim::Observer;
@@ -31,7 +31,7 @@ impl Lif {
         let n_steps = self.steps_for(n);
         let md = self.net.min_delay.max(1);
         let last_slice = ((n_steps.max(1) - 1) / md) * md;
-        let fork = gens[1..].iter().map(|g| first_divergence(&self.net.currents, &gens[0], g)).min().unwrap_or(u64::MAX).min(n_steps);
+        let fork = fork::shared_steps(&self.net.currents, &gens, n_steps);
         let engine = Engine::new(&self.net, CurrentInput::new(&self.net.currents, &gens[0]), last_slice, self.simd);
         let p = &self.params;
         match p.state {
