@@ -20,12 +20,13 @@
 //! The changes come from a fixed list of generators known before the run ([`CurrentInput::new`],
 //! the batch protocol), or are fed while the run goes on ([`CurrentInput::fed`] and
 //! [`CurrentInput::feed`], the streaming protocol: the changes of one input sample are fed just
-//! before the steps that need them). Both keep, per connection, its next change in one heap and
-//! apply it identically, so both give the same currents step for step.
+//! before the steps that need them). Both keep, per connection, its next change in one
+//! [`EventQueue`] and apply it identically, so both give the same currents step for step.
 
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, VecDeque};
+use std::collections::VecDeque;
 
+use super::event_queue::EventQueue;
 use super::network::CurrentConn;
 use super::step_current::StepCurrent;
 
@@ -50,8 +51,11 @@ pub struct CurrentInput<'a> {
     by_target: Vec<u32>,
     /// For each connection, the range of its target's group in `by_target`.
     group: Vec<(u32, u32)>,
-    /// Pending changes (step s_j + D_c, connection c), earliest first.
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    /// Pending changes (step s_j + D_c, connection c), and the connections due in a step.
+    queue: EventQueue,
+    due: Vec<u32>,
+    /// Per group (by its first index in `by_target`): 1 + the last step its sum was computed.
+    summed: Vec<u64>,
     /// The earliest pending change step (u64::MAX when none is left).
     pub next: u64,
 }
@@ -62,10 +66,10 @@ impl<'a> CurrentInput<'a> {
         let mut ci = Self::empty(conns, Source::Fixed { gens, next_j: vec![0; conns.len()] });
         for (c, cc) in conns.iter().enumerate() {
             if let Some(&s) = gens[cc.gen as usize].stamps().first() {
-                ci.heap.push(Reverse((s + cc.delay as u64, c as u32)));
+                ci.queue.push(s + cc.delay as u64, c as u32);
             }
         }
-        ci.next = ci.heap.peek().map_or(u64::MAX, |r| r.0 .0);
+        ci.next = ci.queue.next();
         ci
     }
 
@@ -105,11 +109,11 @@ impl<'a> CurrentInput<'a> {
             let at = stamp + self.conns[c as usize].delay as u64;
             let q = &mut pending[c as usize];
             if q.is_empty() {
-                self.heap.push(Reverse((at, c)));
+                self.queue.push(at, c);
             }
             q.push_back((at, value));
         }
-        self.next = self.heap.peek().map_or(u64::MAX, |r| r.0 .0);
+        self.next = self.queue.next();
         Ok(())
     }
 
@@ -132,8 +136,17 @@ impl<'a> CurrentInput<'a> {
             }
             lo = hi;
         }
-        let heap = BinaryHeap::with_capacity(conns.len() + 1);
-        CurrentInput { conns, source, amp: vec![0.0; conns.len()], by_target: order, group, heap, next: u64::MAX }
+        CurrentInput {
+            conns,
+            source,
+            amp: vec![0.0; conns.len()],
+            by_target: order,
+            group,
+            queue: EventQueue::new(conns.len()),
+            due: Vec::with_capacity(conns.len()),
+            summed: vec![0; conns.len()],
+            next: u64::MAX,
+        }
     }
 
     /// This input continued on the generators `gens` instead of its own: valid for a run forked
@@ -144,24 +157,32 @@ impl<'a> CurrentInput<'a> {
         let Source::Fixed { next_j, .. } = &self.source else {
             return None;
         };
-        let mut heap = BinaryHeap::with_capacity(self.conns.len() + 1);
+        let mut queue = self.queue.emptied();
         for (c, cc) in self.conns.iter().enumerate() {
             if let Some(&s) = gens.get(cc.gen as usize)?.stamps().get(next_j[c]) {
-                heap.push(Reverse((s + cc.delay as u64, c as u32)));
+                queue.push(s + cc.delay as u64, c as u32);
             }
         }
-        let next = heap.peek().map_or(u64::MAX, |r| r.0 .0);
+        let next = queue.next();
         let source = Source::Fixed { gens, next_j: next_j.clone() };
-        Some(CurrentInput { conns: self.conns, source, amp: self.amp.clone(), by_target: self.by_target.clone(), group: self.group.clone(), heap, next })
+        Some(CurrentInput {
+            conns: self.conns,
+            source,
+            amp: self.amp.clone(),
+            by_target: self.by_target.clone(),
+            group: self.group.clone(),
+            queue,
+            due: Vec::with_capacity(self.conns.len()),
+            summed: self.summed.clone(),
+            next,
+        })
     }
 
     /// Apply every change of step `m` (call when `m == self.next`, before the neuron update).
     pub fn apply(&mut self, m: u64, cur: &mut [f64]) {
-        while let Some(&Reverse((s, c))) = self.heap.peek() {
-            if s != m {
-                break;
-            }
-            self.heap.pop();
+        let mut due = std::mem::take(&mut self.due);
+        self.queue.take(m, &mut due);
+        for &c in &due {
             let c = c as usize;
             let cc = self.conns[c];
             match &mut self.source {
@@ -171,26 +192,33 @@ impl<'a> CurrentInput<'a> {
                     self.amp[c] = g.values()[j];
                     next_j[c] = j + 1;
                     if let Some(&s2) = g.stamps().get(j + 1) {
-                        self.heap.push(Reverse((s2 + cc.delay as u64, c as u32)));
+                        self.queue.push(s2 + cc.delay as u64, c as u32);
                     }
                 }
                 Source::Fed { pending, .. } => {
                     let (_, value) = pending[c].pop_front().expect("a heap entry has its pending change");
                     self.amp[c] = value;
                     if let Some(&(s2, _)) = pending[c].front() {
-                        self.heap.push(Reverse((s2, c as u32)));
+                        self.queue.push(s2, c as u32);
                     }
                 }
             }
-            // Recompute the target's sum (idempotent, so several changes in one step are fine).
-            let (lo, hi) = self.group[c];
+        }
+        // Then each changed target's sum, once, from 0.0 in summation order.
+        for &c in &due {
+            let (lo, hi) = self.group[c as usize];
+            if self.summed[lo as usize] == m + 1 {
+                continue;
+            }
+            self.summed[lo as usize] = m + 1;
             let mut sum = 0.0;
             for &k in &self.by_target[lo as usize..hi as usize] {
                 sum += self.conns[k as usize].w * self.amp[k as usize];
             }
-            cur[cc.target as usize] = sum;
+            cur[self.conns[c as usize].target as usize] = sum;
         }
-        self.next = self.heap.peek().map_or(u64::MAX, |r| r.0 .0);
+        self.due = due;
+        self.next = self.queue.next();
     }
 }
 

@@ -5,17 +5,15 @@
 //! sample fed in between, [`CurrentInput::feed`]); [`super::sim::simulate`] is one `advance`.
 //!
 //! All buffers are allocated in [`Engine::new`]; the loop allocates nothing (the external event
-//! queue is a binary heap with one entry per train, pre-sized; the spike ring's event lists keep
-//! their capacity, so after the first slot cycles they stop growing).
+//! queue, [`EventQueue`], has one entry per train; the spike ring's event lists keep their
+//! capacity, so after the first slot cycles they stop growing).
 //!
 //! The loop is compiled once per [`Simd`] level (scalar: the neuron pass one neuron at a time;
 //! baseline; AVX2; AVX-512F) and the engine's level picks one. Only the vector width differs: no
 //! FMA contraction, no reassociation, so every level gives the same bits.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
 use super::current_input::CurrentInput;
+use super::event_queue::EventQueue;
 use super::fired::push_fired;
 use super::izhikevich;
 use super::network::Network;
@@ -55,9 +53,10 @@ pub(super) struct Part<'a> {
     spike_ring: EventRing,
     tso: Vec<Tsodyks>,
     currents: CurrentInput<'a>,
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    /// The next event of every external train, and the trains due in the present step.
+    ext_queue: EventQueue,
+    due: Vec<u32>,
     mult: Vec<u32>,
-    next_ext: u64,
     /// Spikes of steps ≥ this are not delivered (NEST's last slice, see [`super::sim`]).
     deliver_before: u64,
     st: Stats,
@@ -67,24 +66,23 @@ impl<'a> Part<'a> {
     /// The state of a run of `net` before its first step, pulling the first event of every
     /// external train from `trains`.
     pub(super) fn new<T: Trains>(net: &'a Network, currents: CurrentInput<'a>, trains: &mut T, deliver_before: u64) -> Self {
-        let mut heap = BinaryHeap::with_capacity(net.ext.len() + 1);
+        let mut ext_queue = EventQueue::new(net.ext.len());
         let mut mult = vec![0u32; net.ext.len()];
         for (k, m) in mult.iter_mut().enumerate() {
             if let Some((s, n)) = trains.next_event(k) {
                 *m = n;
-                heap.push(Reverse((s, k as u32)));
+                ext_queue.push(s, k as u32);
             }
         }
-        let next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
         Part {
             net,
             fired: Vec::with_capacity(net.n),
             spike_ring: EventRing::new(net.max_delay),
             tso: net.tsodyks.clone(),
             currents,
-            heap,
+            ext_queue,
+            due: Vec::with_capacity(net.ext.len()),
             mult,
-            next_ext,
             deliver_before,
             st: Stats::default(),
         }
@@ -110,19 +108,16 @@ impl<'a> Part<'a> {
     /// network's neurons, padding included).
     #[inline(always)]
     pub(super) fn inputs<T: Trains>(&mut self, m: u64, trains: &mut T, cur: &mut [f64], s_in: &mut [f64]) -> Result<()> {
-        let Part { net, spike_ring, currents, heap, mult, next_ext, st, .. } = self;
+        let Part { net, spike_ring, currents, ext_queue, due, mult, st, .. } = self;
         let net: &Network = net;
         // 1. step current generators (§1.3), event-driven: I changes only at amplitude changes
         if m == currents.next {
             currents.apply(m, cur);
         }
-        // 2. external trains (§1.5)
-        if m == *next_ext {
-            while let Some(&Reverse((s, k))) = heap.peek() {
-                if s != m {
-                    break;
-                }
-                heap.pop();
+        // 2. external trains (§1.5), in ascending train order
+        if m == ext_queue.next() {
+            ext_queue.take(m, due);
+            for &k in due.iter() {
                 let k = k as usize;
                 let x = net.ext[k];
                 spike_ring.add(m + x.delay as u64, x.target as usize, x.w * mult[k] as f64);
@@ -132,10 +127,9 @@ impl<'a> Part<'a> {
                         return Err(Error::param("external train", s2, "strictly increasing emission steps"));
                     }
                     mult[k] = m2;
-                    heap.push(Reverse((s2, k as u32)));
+                    ext_queue.push(s2, k as u32);
                 }
             }
-            *next_ext = heap.peek().map_or(u64::MAX, |r| r.0 .0);
         }
         spike_ring.drain_into(m, s_in);
         Ok(())

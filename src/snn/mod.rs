@@ -17,6 +17,7 @@
 //! | [`draw`] | parameter draws: NEST-3 redraw normal, uniform, normal | §1.7 |
 //! | [`connect`] | connection rules: fixed in/out-degree, one-to-one, all-to-all | §1.8 |
 //! | [`network`] | the built network: CSR outgoing synapse lists, devices | §1.10 |
+//! | [`event_queue`] | pending source events taken step by step in ascending id order (a timing wheel) | §1.5 |
 //! | [`engine`] | the run state and the step loop, advanced in pieces for streaming; compiled per SIMD level | §1.10 |
 //! | [`batch`] | K independent runs in one loop, neuron state as one structure of arrays, each run bit-identical to its own | §1.10 |
 //! | [`sim`] | whole runs and the [`sim::Observer`] hook (recording costs nothing when off) | §1.9, §1.10 |
@@ -34,6 +35,7 @@ pub mod connect;
 pub mod current_input;
 pub mod draw;
 pub mod engine;
+pub mod event_queue;
 pub mod fired;
 pub mod fork;
 pub mod izhikevich;
