@@ -78,3 +78,22 @@ fn well_formed_variants_load_and_run() {
     }
     assert!(n >= 4);
 }
+
+/// Output into a pipe whose reader has gone (`resbench list | true`) ends the program quietly
+/// with status 0, and output into a full device fails with an error naming stdout; neither
+/// panics (`println!` would, in both).
+#[test]
+fn closed_or_full_stdout_is_not_a_panic() {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader); // the reader is gone before the first line is written
+    let out = Command::new(env!("CARGO_BIN_EXE_resbench")).arg("list").stdout(writer).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && stderr.is_empty(), "closed pipe: exit {:?}, stderr {stderr}", out.status.code());
+
+    if let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") {
+        let out = Command::new(env!("CARGO_BIN_EXE_resbench")).arg("list").stdout(full).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "full device: {stderr}");
+        assert!(stderr.contains("error: writing to stdout") && !stderr.contains("panicked"), "{stderr}");
+    }
+}

@@ -22,26 +22,26 @@ pub fn main(a: Args) -> resbench::Result<()> {
     let opts = Options { samples: a.samples, max_lag: a.max_lag, ..Options::default() };
     let d = diagnostics::diagnose(model.as_ref(), &opts, a.model.seed)?;
     let m = &d.memory;
-    println!("model {} (seed {}): {} state features, numerical rank {}, {} samples", model.name(), a.model.seed, model.state_dim(), m.rank, m.samples);
-    println!("memory capacity MC = {:.3} (k = 0…{}; adjusted R², Jaeger 2001)", m.total, a.max_lag);
+    outln!("model {} (seed {}): {} state features, numerical rank {}, {} samples", model.name(), a.model.seed, model.state_dim(), m.rank, m.samples);
+    outln!("memory capacity MC = {:.3} (k = 0…{}; adjusted R², Jaeger 2001)", m.total, a.max_lag);
     let show: Vec<String> = m.per_lag.iter().take(11).enumerate().map(|(k, v)| format!("{k}:{v:.3}")).collect();
-    println!("  MC_k, k ≤ 10: {}", show.join(" "));
+    outln!("  MC_k, k ≤ 10: {}", show.join(" "));
     let r = &d.ranks;
-    println!(
+    outln!(
         "kernel quality KQ = {}, generalisation rank GR = {} ({} streams of {} samples, noise ±{})",
         r.kernel_quality, r.generalisation_rank, r.streams, r.stream_len, opts.gr_noise
     );
     if let Some(sh) = &d.shares {
         let pooled: Vec<String> = sh.sources.iter().zip(sh.pooled()).map(|(s, v)| format!("{s} {:.1} %", 100.0 * v)).collect();
-        println!("input shares of the liquid (pooled |delivered jump|): {}", pooled.join(", "));
+        outln!("input shares of the liquid (pooled |delivered jump|): {}", pooled.join(", "));
         if a.per_neuron {
-            println!("{:<8} {}", "neuron", sh.sources.iter().map(|s| format!("{s:>10}")).collect::<String>());
+            outln!("{:<8} {}", "neuron", sh.sources.iter().map(|s| format!("{s:>10}")).collect::<String>());
             for (n, row) in sh.neurons.iter().zip(sh.shares()) {
-                println!("{n:<8} {}", row.iter().map(|v| format!("{:>9.1}%", 100.0 * v)).collect::<String>());
+                outln!("{n:<8} {}", row.iter().map(|v| format!("{:>9.1}%", 100.0 * v)).collect::<String>());
             }
         }
     } else {
-        println!("input shares: not applicable (the model has no synapses)");
+        outln!("input shares: not applicable (the model has no synapses)");
     }
     Ok(())
 }

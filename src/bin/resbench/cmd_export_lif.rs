@@ -17,9 +17,9 @@ pub fn main(a: Args) -> resbench::Result<()> {
     let (p, inputs): (LifParams, _) = a.load("lif")?;
     let m = Lif::new(p, a.seed)?;
     let (steps, syn) = lif::export(&m, inputs.view(), &a.out)?;
-    println!("exported {} samples ({steps} steps, {} neurons, {syn} synapses) to {}", inputs.nrows(), m.neurons(), a.out.display());
+    outln!("exported {} samples ({steps} steps, {} neurons, {syn} synapses) to {}", inputs.nrows(), m.neurons(), a.out.display());
     let (run, cpu) = measure(|| m.run(inputs.view()));
     run?;
-    println!("resbench_lif_cpu_s {cpu:.6}");
+    outln!("resbench_lif_cpu_s {cpu:.6}");
     Ok(())
 }

@@ -17,12 +17,12 @@ pub fn main(a: Args) -> resbench::Result<()> {
     let (p, inputs): (LsmParams, _) = a.load("lsm")?;
     let lsm = Lsm::new(p, a.seed)?;
     let ex = export::export(&lsm, inputs.view(), &a.out)?;
-    println!(
+    outln!(
         "exported {} patterns ({} steps, {} neurons, {} connections, {} noise events, {} spikes) to {}",
         ex.n_patterns, ex.n_steps, lsm.neurons(), ex.connections, ex.noise_events, ex.spikes, a.out.display()
     );
     let (run, cpu) = measure(|| lsm.run(inputs.view()));
     run?;
-    println!("resbench_lsm_cpu_s {cpu:.6}");
+    outln!("resbench_lsm_cpu_s {cpu:.6}");
     Ok(())
 }

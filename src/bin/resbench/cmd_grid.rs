@@ -26,8 +26,8 @@ pub fn main(a: Args) -> resbench::Result<()> {
         return Ok(());
     }
     let r = h.run_grid()?;
-    println!("grid: {} trials: {} run, {} already in results.csv", r.planned, r.ran, r.skipped);
+    outln!("grid: {} trials: {} run, {} already in results.csv", r.planned, r.ran, r.skipped);
     let report = resbench::report::write_all(&a.out)?;
-    println!("grid.csv and fig4_grid.svg in {}; report: {}", a.out.display(), report.display());
+    outln!("grid.csv and fig4_grid.svg in {}; report: {}", a.out.display(), report.display());
     Ok(())
 }

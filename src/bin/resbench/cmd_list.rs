@@ -2,7 +2,7 @@ use resbench::reservoir::REGISTRY;
 
 pub fn main() -> resbench::Result<()> {
     for spec in REGISTRY {
-        println!("{:<10} {}", spec.name, spec.about);
+        outln!("{:<10} {}", spec.name, spec.about);
     }
     Ok(())
 }

@@ -46,7 +46,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
     let h = Harness::from_text(&text, &config, &a.out, Kinds::registry())?;
     let m = merge::merge(&h, &found)?;
     h.save_config()?;
-    println!(
+    outln!(
         "merged {} rows of `{}` from {} shard folders into {} ({} trace files)",
         m.rows,
         m.pipeline,
@@ -65,6 +65,6 @@ pub fn main(a: Args) -> resbench::Result<()> {
         resbench::diagnostics::suite::write(&h.config, h.kinds(), &selected, &a.out)?;
     }
     let report = resbench::report::write_all(&a.out)?;
-    println!("report: {}", report.display());
+    outln!("report: {}", report.display());
     Ok(())
 }

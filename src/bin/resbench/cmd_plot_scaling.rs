@@ -16,6 +16,6 @@ pub struct Args {
 pub fn main(a: Args) -> resbench::Result<()> {
     let points = scaling::read(&a.csv)?;
     scaling::draw(&points, &a.out)?;
-    println!("wrote {} ({} points from {})", a.out.display(), points.len(), a.csv.display());
+    outln!("wrote {} ({} points from {})", a.out.display(), points.len(), a.csv.display());
     Ok(())
 }

@@ -15,8 +15,8 @@ pub fn main(a: Args) -> resbench::Result<()> {
     if resbench::nest::lif::is_lif_dir(&a.dir) {
         let case = resbench::nest::lif::LifCase::load(&a.dir)?;
         let rep = case.check()?;
-        println!("replay of {} (lif, {} steps, {} neurons)", a.dir.display(), case.n_steps, case.net.n);
-        println!("{rep}");
+        outln!("replay of {} (lif, {} steps, {} neurons)", a.dir.display(), case.n_steps, case.net.n);
+        outln!("{rep}");
         if !rep.all_match() {
             std::process::exit(2);
         }
@@ -24,8 +24,8 @@ pub fn main(a: Args) -> resbench::Result<()> {
     }
     let case = Case::load(&a.dir)?;
     let rep = case.check()?;
-    println!("replay of {} ({} steps, {} neurons)", a.dir.display(), case.n_steps, case.net.neurons());
-    println!("{rep}");
+    outln!("replay of {} ({} steps, {} neurons)", a.dir.display(), case.n_steps, case.net.neurons());
+    outln!("{rep}");
     if !rep.all_match() {
         std::process::exit(2);
     }

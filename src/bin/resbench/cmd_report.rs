@@ -9,6 +9,6 @@ pub struct Args {
 
 pub fn main(a: Args) -> resbench::Result<()> {
     let report = resbench::report::write_all(&a.out)?;
-    println!("report: {}", report.display());
+    outln!("report: {}", report.display());
     Ok(())
 }

@@ -48,11 +48,11 @@ pub fn main(a: Args) -> resbench::Result<()> {
     }
     let s = h.reproduce()?;
     for (stage, r) in [("selection (structure)", s.structure), ("selection (ridge)", s.ridge), ("test", s.final_), ("transfer (Table III)", s.transfer), ("frontier (search)", s.frontier.search), ("frontier (test)", s.frontier.test)] {
-        println!("{stage:<22} {} trials: {} run, {} already in results.csv", r.planned, r.ran, r.skipped);
+        outln!("{stage:<22} {} trials: {} run, {} already in results.csv", r.planned, r.ran, r.skipped);
     }
     resbench::diagnostics::suite::write(&h.config, h.kinds(), &s.selected, &a.out)?;
     let report = resbench::report::write_all(&a.out)?;
-    println!("report: {} ({:.1} s)", report.display(), start.elapsed().as_secs_f64());
+    outln!("report: {} ({:.1} s)", report.display(), start.elapsed().as_secs_f64());
     Ok(())
 }
 
@@ -67,22 +67,22 @@ fn check(a: &Args, start: Instant) -> resbench::Result<()> {
     if dir.join(resbench::results::RESULTS).exists() {
         return Err(resbench::Error::data(&dir, "already holds results; --check recomputes from scratch: give an empty --check-dir"));
     }
-    println!("recomputing every trial of {} into {} …", a.config.display(), dir.display());
+    outln!("recomputing every trial of {} into {} …", a.config.display(), dir.display());
     let h = Harness::new(&a.config, &dir, Kinds::registry())?;
     let s = h.reproduce()?;
     resbench::diagnostics::suite::write(&h.config, h.kinds(), &s.selected, &dir)?;
     resbench::report::write_all(&dir)?;
     let c = compare::results(&committed, &dir.join(resbench::results::RESULTS))?;
     let total = c.matched + c.differing.len() + c.only_reference.len();
-    println!("{}: {} of {} trials match byte for byte", committed.display(), c.matched, total);
+    outln!("{}: {} of {} trials match byte for byte", committed.display(), c.matched, total);
     for (k, cols) in c.differing.iter().take(10) {
-        println!("  differs: {k} (columns {})", cols.join(", "));
+        outln!("  differs: {k} (columns {})", cols.join(", "));
     }
     for k in c.only_reference.iter().take(10) {
-        println!("  only in {}: {k}", committed.display());
+        outln!("  only in {}: {k}", committed.display());
     }
     for k in c.only_recomputed.iter().take(10) {
-        println!("  not in {}: {k}", committed.display());
+        outln!("  not in {}: {k}", committed.display());
     }
     let mut tables_ok = true;
     let tables = resbench::report::TABLES.iter().copied().chain(["frontier.csv", "frontier_search.csv", resbench::diagnostics::suite::FILE]);
@@ -96,12 +96,12 @@ fn check(a: &Args, start: Instant) -> resbench::Result<()> {
             (false, true) => "missing in --out",
         };
         tables_ok &= verdict == "identical";
-        println!("  {t:<22} {verdict}");
+        outln!("  {t:<22} {verdict}");
     }
-    println!("check took {:.1} s", start.elapsed().as_secs_f64());
+    outln!("check took {:.1} s", start.elapsed().as_secs_f64());
     if c.all_match() && tables_ok {
         let _ = std::fs::remove_dir_all(&dir);
-        println!("the results in {} are what this code computes", a.out.display());
+        outln!("the results in {} are what this code computes", a.out.display());
         Ok(())
     } else {
         Err(resbench::Error::data(&a.out, format!("differs from a fresh computation (kept in {} for inspection)", dir.display())))

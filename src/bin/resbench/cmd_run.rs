@@ -37,7 +37,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
         }
         resbench::atomic_file::write(path, text.as_bytes())?;
     }
-    println!(
+    outln!(
         "model {} (seed {}) on {}: {} train / {} test samples, {} state features, {} readout weights",
         model.name(),
         a.model.seed,
@@ -47,7 +47,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
         model.state_dim(),
         out.trainable_params
     );
-    print!("{}", leg_table(&[("learning", &out.train), ("test", &out.test)]));
-    println!("reservoir run {:.3} s, readout fit {:.3} s", out.timings.run_s, out.timings.fit_s);
+    out!("{}", leg_table(&[("learning", &out.train), ("test", &out.test)]));
+    outln!("reservoir run {:.3} s, readout fit {:.3} s", out.timings.run_s, out.timings.fit_s);
     Ok(())
 }

@@ -85,9 +85,9 @@ pub fn main(a: Args) -> resbench::Result<()> {
     }
     h.save_config()?;
     let r = h.run_frontier(Some((&a.model, a.budget)))?;
-    println!("search: {} trials: {} run, {} already in results.csv", r.search.planned, r.search.ran, r.search.skipped);
-    println!("test:   {} trials: {} run, {} already in results.csv", r.test.planned, r.test.ran, r.test.skipped);
+    outln!("search: {} trials: {} run, {} already in results.csv", r.search.planned, r.search.ran, r.search.skipped);
+    outln!("test:   {} trials: {} run, {} already in results.csv", r.test.planned, r.test.ran, r.test.skipped);
     let report = resbench::report::write_all(&a.out)?;
-    println!("frontier.csv, frontier_search.csv and fig_frontier.svg in {}; report: {}", a.out.display(), report.display());
+    outln!("frontier.csv, frontier_search.csv and fig_frontier.svg in {}; report: {}", a.out.display(), report.display());
     Ok(())
 }

@@ -90,6 +90,6 @@ pub fn main(a: Args) -> resbench::Result<()> {
     let ds = generate(&cfg, |k| bar.set_position(k as u64))?;
     bar.finish_and_clear();
     csv::write_dataset(&ds, &a.out)?;
-    println!("wrote {} samples ({}) to {}", ds.len(), cfg.terrain.label(), a.out.display());
+    outln!("wrote {} samples ({}) to {}", ds.len(), cfg.terrain.label(), a.out.display());
     Ok(())
 }

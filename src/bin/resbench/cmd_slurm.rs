@@ -149,7 +149,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
     for (f, s) in &files {
         resbench::atomic_file::write(&scripts.join(f), s.as_bytes())?;
     }
-    println!("wrote {} sbatch scripts ({} stages × {} tasks, then the merge) in {}", files.len() - 1, stages.len(), a.shards, scripts.display());
-    println!("submit with: sh {}", sq(&scripts.join("submit.sh").display().to_string()));
+    outln!("wrote {} sbatch scripts ({} stages × {} tasks, then the merge) in {}", files.len() - 1, stages.len(), a.shards, scripts.display());
+    outln!("submit with: sh {}", sq(&scripts.join("submit.sh").display().to_string()));
     Ok(())
 }

@@ -18,6 +18,6 @@ pub struct Args {
 pub fn main(a: Args) -> resbench::Result<()> {
     let ds = synthetic::synthetic_dataset(a.samples, a.seed);
     csv::write_dataset(&ds, &a.out)?;
-    println!("wrote {} samples to {}", ds.len(), a.out.display());
+    outln!("wrote {} samples to {}", ds.len(), a.out.display());
     Ok(())
 }

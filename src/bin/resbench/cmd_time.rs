@@ -27,10 +27,10 @@ pub fn main(a: Args) -> resbench::Result<()> {
         r?;
         best = best.min(cpu);
     }
-    println!(
+    outln!(
         "model {} ({} neurons, state {}): {} samples, best of {}: {:.6} s CPU = {:.3} us per sample",
         model.name(), model.neurons(), model.state_dim(), rows, a.repeats.max(1), best, best / rows as f64 * 1e6
     );
-    println!("resbench_time_cpu_s {best:.6}");
+    outln!("resbench_time_cpu_s {best:.6}");
     Ok(())
 }

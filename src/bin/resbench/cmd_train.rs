@@ -44,7 +44,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
     let est = train(&spec)?;
     est.save(&a.out)?;
     let b = &est.body;
-    println!(
+    outln!(
         "trained {} (seed {}) on {}: {} train / {} test samples, {} state features, GRF readout {}; wrote {}",
         b.kind,
         b.seed,
@@ -55,10 +55,10 @@ pub fn main(a: Args) -> resbench::Result<()> {
         b.grf.solver,
         a.out.display()
     );
-    print!("{}", leg_table(&[("test", &b.test.grf)]));
-    println!("contact (stance = GRF > {:.3} N)   accuracy   F1", b.contact.threshold_n.0[0]);
+    out!("{}", leg_table(&[("test", &b.test.grf)]));
+    outln!("contact (stance = GRF > {:.3} N)   accuracy   F1", b.contact.threshold_n.0[0]);
     for (leg, s) in resbench::data::channels::LEGS.iter().zip(&b.test.contact) {
-        println!("  {leg:<31} {:>8.4} {:>6.4}", s.accuracy, s.f1);
+        outln!("  {leg:<31} {:>8.4} {:>6.4}", s.accuracy, s.f1);
     }
     Ok(())
 }

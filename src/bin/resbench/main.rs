@@ -1,5 +1,17 @@
 //! `resbench`: the command-line front end. Each command is a few lines calling the library.
 
+/// `println!` for the commands' output: when stdout is a pipe whose reader has gone
+/// (`resbench time … | head -1`) the program ends quietly, as Unix tools do; any other failed
+/// write ends it with an error naming stdout. (`println!` panics in both cases.)
+macro_rules! outln {
+    ($($arg:tt)*) => { $crate::write_stdout(format_args!("{}\n", format_args!($($arg)*))) };
+}
+
+/// [`outln!`] without the newline.
+macro_rules! out {
+    ($($arg:tt)*) => { $crate::write_stdout(format_args!($($arg)*)) };
+}
+
 mod cmd_diagnose;
 mod cmd_estimate;
 mod cmd_export_lif;
@@ -95,6 +107,19 @@ fn main() {
     };
     if let Err(e) = result {
         eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}
+
+/// Write to stdout for [`outln!`] and [`out!`].
+fn write_stdout(args: std::fmt::Arguments) {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    if let Err(e) = stdout.write_fmt(args).and_then(|()| stdout.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: writing to stdout: {e}");
         std::process::exit(1);
     }
 }

@@ -27,7 +27,7 @@ pub fn run(a: &ShardArgs, h: &Harness, p: &Pipeline) -> resbench::Result<bool> {
         None => return Err(resbench::Error::param("--stage", "(none)", &format!("one of {} with --shard", stages::names(&all)))),
     };
     let r = shard::run(h, p, stage, sh)?;
-    println!(
+    outln!(
         "{} shard {}/{}: {} trials: {} run, {} already in {}",
         stage.name(),
         sh.index,
