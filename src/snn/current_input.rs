@@ -56,8 +56,6 @@ pub struct CurrentInput<'a> {
     due: Vec<u32>,
     /// Per group (by its first index in `by_target`): 1 + the last step its sum was computed.
     summed: Vec<u64>,
-    /// The earliest pending change step (u64::MAX when none is left).
-    pub next: u64,
 }
 
 impl<'a> CurrentInput<'a> {
@@ -69,7 +67,6 @@ impl<'a> CurrentInput<'a> {
                 ci.queue.push(s + cc.delay as u64, c as u32);
             }
         }
-        ci.next = ci.queue.next();
         ci
     }
 
@@ -113,7 +110,6 @@ impl<'a> CurrentInput<'a> {
             }
             q.push_back((at, value));
         }
-        self.next = self.queue.next();
         Ok(())
     }
 
@@ -145,7 +141,6 @@ impl<'a> CurrentInput<'a> {
             queue: EventQueue::new(conns.len()),
             due: Vec::with_capacity(conns.len()),
             summed: vec![0; conns.len()],
-            next: u64::MAX,
         }
     }
 
@@ -163,7 +158,6 @@ impl<'a> CurrentInput<'a> {
                 queue.push(s + cc.delay as u64, c as u32);
             }
         }
-        let next = queue.next();
         let source = Source::Fixed { gens, next_j: next_j.clone() };
         Some(CurrentInput {
             conns: self.conns,
@@ -174,11 +168,16 @@ impl<'a> CurrentInput<'a> {
             queue,
             due: Vec::with_capacity(self.conns.len()),
             summed: self.summed.clone(),
-            next,
         })
     }
 
-    /// Apply every change of step `m` (call when `m == self.next`, before the neuron update).
+    /// The earliest pending change step (`u64::MAX` when none is left).
+    #[inline(always)]
+    pub fn next(&self) -> u64 {
+        self.queue.next()
+    }
+
+    /// Apply every change of step `m` (call when `m == self.next()`, before the neuron update).
     pub fn apply(&mut self, m: u64, cur: &mut [f64]) {
         let mut due = std::mem::take(&mut self.due);
         self.queue.take(m, &mut due);
@@ -196,7 +195,7 @@ impl<'a> CurrentInput<'a> {
                     }
                 }
                 Source::Fed { pending, .. } => {
-                    let (_, value) = pending[c].pop_front().expect("a heap entry has its pending change");
+                    let (_, value) = pending[c].pop_front().expect("a queued connection has its pending change");
                     self.amp[c] = value;
                     if let Some(&(s2, _)) = pending[c].front() {
                         self.queue.push(s2, c as u32);
@@ -218,7 +217,6 @@ impl<'a> CurrentInput<'a> {
             cur[self.conns[c as usize].target as usize] = sum;
         }
         self.due = due;
-        self.next = self.queue.next();
     }
 }
 
@@ -314,7 +312,7 @@ mod tests {
             if m == fork {
                 ci = ci.rebind(&b).expect("a fixed input rebinds");
             }
-            if m == ci.next {
+            if m == ci.next() {
                 ci.apply(m, &mut cur);
             }
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
@@ -347,13 +345,13 @@ mod tests {
         let mut ci = CurrentInput::new(&conns, &gens);
         let mut cur = vec![0.0; n];
         for (m, w) in want.iter().enumerate() {
-            if m as u64 == ci.next {
+            if m as u64 == ci.next() {
                 ci.apply(m as u64, &mut cur);
             }
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&cur), bits(w), "step {m}");
         }
-        assert_eq!(ci.next, u64::MAX);
+        assert_eq!(ci.next(), u64::MAX);
         assert_eq!(want[40][1], 1.0, "the test exercises the summation order");
 
         // Fed change by change, each just before the first step that uses it (the streaming
@@ -375,7 +373,7 @@ mod tests {
                 fed.feed(g, s, v, m).unwrap();
                 next_change += 1;
             }
-            if m == fed.next {
+            if m == fed.next() {
                 fed.apply(m, &mut cur);
             }
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();

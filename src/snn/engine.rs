@@ -111,7 +111,7 @@ impl<'a> Part<'a> {
         let Part { net, spike_ring, currents, ext_queue, due, mult, st, .. } = self;
         let net: &Network = net;
         // 1. step current generators (§1.3), event-driven: I changes only at amplitude changes
-        if m == currents.next {
+        if m == currents.next() {
             currents.apply(m, cur);
         }
         // 2. external trains (§1.5), in ascending train order

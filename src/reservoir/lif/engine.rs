@@ -127,7 +127,7 @@ impl<'a> Engine<'a> {
                 }
                 self.input_spikes.refresh();
             }
-            if m == self.currents.next {
+            if m == self.currents.next() {
                 self.currents.apply(m, &mut self.cur);
             }
             if pass::step_all(self.simd, &p, &self.consts, &mut self.st, &self.cur, self.ring_ex.row_mut(m), self.ring_in.row_mut(m)) {
