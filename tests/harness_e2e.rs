@@ -1,5 +1,5 @@
 //! End-to-end: configs/quick.toml on the fixture, through the harness API, with the registered
-//! models (lsm, esn, identity, tdl); the figure model (an LSM) records its own spike trace.
+//! models (lsm, esn, identity, tdl, nvar, gru); the figure model (an LSM) records its own spike trace.
 
 use std::path::{Path, PathBuf};
 
@@ -68,7 +68,7 @@ fn quick_reproduction_end_to_end() {
     }
     let (h, rows) = csv(&a.join("table1.csv"));
     assert_eq!(h.join(","), "model,terrain,part,leg,seeds,mse_mean,mse_sd,std_pct_mean,std_pct_sd,r_mean,r_sd");
-    assert_eq!(rows.len(), 4 * 3 * 2 * 5, "4 models × 3 terrains × 2 parts × 5 legs");
+    assert_eq!(rows.len(), 6 * 3 * 2 * 5, "6 models × 3 terrains × 2 parts × 5 legs");
     assert!(col(&h, &rows, "seeds").iter().all(|&s| s == 3.0));
     for (c, lo, hi) in [("mse_mean", 0.0, 1.0), ("mse_sd", 0.0, 1.0), ("std_pct_mean", 0.0, 100.0), ("r_mean", -1.0, 1.0), ("r_sd", 0.0, 2.0)] {
         assert!(col(&h, &rows, c).iter().all(|v| v.is_finite() && *v >= lo && *v <= hi), "{c}");
@@ -76,7 +76,7 @@ fn quick_reproduction_end_to_end() {
     let (h, rows) = csv(&a.join("table2.csv"));
     assert_eq!(h.join(","), "model,terrain,scenario,part,leg,seeds,mse_mean,mse_sd,std_pct_mean,std_pct_sd,r_mean,r_sd");
     // per model: clean train+test, 4 leg faults, 1 joint fault, 1 window → 8 groups × 5 legs
-    assert_eq!(rows.len(), 4 * 8 * 5);
+    assert_eq!(rows.len(), 6 * 8 * 5);
     assert!(col(&h, &rows, "mse_mean").iter().all(|v| v.is_finite() && *v >= 0.0));
     let (h, rows) = csv(&a.join("grid.csv"));
     assert_eq!(h.join(","), "model,x_param,x,y_param,y,seeds,val_mse_mean,val_mse_sd,silent_frac");
@@ -86,24 +86,30 @@ fn quick_reproduction_end_to_end() {
     assert_eq!(
         h.join(","),
         "model,kind,params,ridge,neurons,state_dim,trainable_params,fixed_params,synaptic_events_per_sample,\
-         neuron_updates_per_sample,multiply_adds_per_sample,ops_per_sample,energy_per_estimate_nj,time_per_sample_us"
+         neuron_updates_per_sample,multiply_adds_per_sample,ops_per_sample,energy_per_estimate_nj,time_per_sample_us,train_time_s"
     );
     // energy per estimate from the counts and the published per-operation energies (Loihi:
     // 23.6 pJ per synaptic op, 52 pJ per neuron update; 32-bit float multiply-add 3.7 + 0.9 pJ),
-    // readout included (one multiply-add per trainable weight)
+    // readout included (one multiply-add per readout weight, 4 legs × (state_dim + 1))
     let e = col(&h, &rows, "energy_per_estimate_nj");
     let (syn, upd, mac) = (col(&h, &rows, "synaptic_events_per_sample"), col(&h, &rows, "neuron_updates_per_sample"), col(&h, &rows, "multiply_adds_per_sample"));
-    let tr = col(&h, &rows, "trainable_params");
+    let sd = col(&h, &rows, "state_dim");
     for i in 0..rows.len() {
-        let want = (syn[i] * 23.6 + upd[i] * 52.0 + (mac[i] + tr[i]) * 4.6) / 1000.0;
+        let want = (syn[i] * 23.6 + upd[i] * 52.0 + (mac[i] + 4.0 * (sd[i] + 1.0)) * 4.6) / 1000.0;
         assert!((e[i] - want).abs() <= 1e-9 * want.max(1.0), "row {i}: {} nJ, expected {want}", e[i]);
         assert!(e[i] > 0.0);
     }
-    assert_eq!(rows.len(), 4);
-    // trainable = (state_dim + 1) × 4 legs, for every model
+    assert_eq!(rows.len(), 6);
+    // trainable = (state_dim + 1) × 4 legs for every fixed reservoir; the GRU adds its own
+    // 3H(D + H) + 6H recurrent and (H + 1)·4 head weights (H = 8, D = 12)
     let (sd, tr) = (col(&h, &rows, "state_dim"), col(&h, &rows, "trainable_params"));
-    assert!(sd.iter().zip(&tr).all(|(s, t)| (s + 1.0) * 4.0 == *t), "{sd:?} {tr:?}");
+    let kind = |i: usize| rows[i][h.iter().position(|c| c == "kind").unwrap()].clone();
+    for i in 0..rows.len() {
+        let gru = if kind(i) == "gru" { 3.0 * 8.0 * 20.0 + 48.0 + 36.0 } else { 0.0 };
+        assert_eq!((sd[i] + 1.0) * 4.0 + gru, tr[i], "{}: state_dim {}, trainable {}", kind(i), sd[i], tr[i]);
+    }
     assert!(col(&h, &rows, "time_per_sample_us").iter().all(|v| v.is_finite() && *v >= 0.0));
+    assert!(col(&h, &rows, "train_time_s").iter().all(|v| v.is_finite() && *v >= 0.0));
     let md = std::fs::read_to_string(a.join("REPORT.md")).unwrap();
     for f in &FILES[4..11] {
         assert!(md.contains(&format!("]({f})")), "REPORT.md links {f}");
@@ -114,13 +120,13 @@ fn quick_reproduction_end_to_end() {
     let lines: Vec<&str> = md.lines().collect();
     let paper = lines.iter().position(|l| l.starts_with("| flat | **paper** | 0.008 | 0.008 | 6.81 | 6.75 |")).expect("the paper's flat row");
     let mse = col(&h, &rows, "mse_mean");
-    for model in ["lsm_small", "esn", "identity", "tdl"] {
+    for model in ["lsm_small", "esn", "identity", "tdl", "nvar", "gru"] {
         let cell = |c: &str| h.iter().position(|x| x == c).unwrap();
         let i = rows
             .iter()
             .position(|r| r[cell("model")] == model && r[cell("terrain")] == "flat" && r[cell("part")] == "test" && r[cell("leg")] == "mean")
             .unwrap_or_else(|| panic!("table1.csv has no flat test mean of {model}"));
-        let ours = lines[paper + 1..].iter().take(4).find(|l| l.starts_with(&format!("| flat | {model} |"))).unwrap_or_else(|| panic!("no {model} row beside the paper's"));
+        let ours = lines[paper + 1..].iter().take(6).find(|l| l.starts_with(&format!("| flat | {model} |"))).unwrap_or_else(|| panic!("no {model} row beside the paper's"));
         let test_mse: f64 = ours.split('|').nth(4).and_then(|c| c.split('±').next()).and_then(|v| v.trim().parse().ok()).unwrap();
         assert!((test_mse - mse[i]).abs() <= 0.5e-4 + 1e-12, "{model}: REPORT.md {test_mse}, table1.csv {}", mse[i]);
     }
@@ -128,7 +134,7 @@ fn quick_reproduction_end_to_end() {
     // flat test metrics (the transfer sequence is flat's training part + the same file's test part)
     let rows = resbench::results::store::read(&a.join("results.csv")).unwrap();
     let transfer: Vec<_> = rows.iter().filter(|r| r.terrain == "flat>downhill").collect();
-    assert_eq!(transfer.len(), 4 * 3, "4 models × 3 seeds");
+    assert_eq!(transfer.len(), 6 * 3, "6 models × 3 seeds");
     for t in &transfer {
         let same = rows
             .iter()
@@ -139,8 +145,20 @@ fn quick_reproduction_end_to_end() {
     }
     let (h, t3) = csv(&a.join("table3.csv"));
     assert_eq!(h.join(","), "model,train,test,seeds,mse_mean,mse_sd,r_mean,r_sd");
-    assert_eq!(t3.len(), 4 * 2, "4 models × (flat → flat, flat → downhill)");
+    assert_eq!(t3.len(), 6 * 2, "6 models × (flat → flat, flat → downhill)");
     assert!(md.contains("## Table III") && md.contains("| flat → downhill |"), "REPORT.md has Table III");
+
+    // every trial of the trained model wrote its training curve (at most its 5 epochs, finite),
+    // and no fixed reservoir did
+    let curves = resbench::results::store::read_curves(&a.join(resbench::results::TRAINING)).unwrap();
+    let gru_keys: std::collections::BTreeSet<&str> = rows.iter().filter(|r| r.model == "gru").map(|r| r.key.as_str()).collect();
+    let curve_keys: std::collections::BTreeSet<&str> = curves.iter().map(|(k, _)| k.as_str()).collect();
+    assert!(!gru_keys.is_empty());
+    assert_eq!(curve_keys, gru_keys, "training.csv has a curve for exactly the trained model's trials");
+    for key in &gru_keys {
+        let c: Vec<_> = curves.iter().filter(|(k, _)| k == key).map(|(_, e)| *e).collect();
+        assert!((1..=5).contains(&c.len()) && c.iter().enumerate().all(|(i, e)| e.epoch == i + 1 && e.train_mse.is_finite() && e.val_mse.is_finite()), "{key}: {c:?}");
+    }
 
     // trace of the window figure marks exactly the configured test samples 20..80 faulty
     let tr = resbench::results::Trace::read(&a.join("traces/lsm_small_flat_window_FR_20_80.csv")).unwrap();

@@ -59,6 +59,7 @@ fn stepping_gives_the_batch_states_for_variants() {
         ("tdl", &["lags=0"]),
         ("nvar", &["delay=4", "strides=3", "order=3", "constant=true"]),
         ("nvar", &["delay=1", "order=1"]),
+        ("gru", &["hidden=37"]),
         ("lsm", &["gap=\"hold\"", "state=\"last_spike\""]),
         ("lsm", &["readout_inh=true", "noise_rate_hz=200"]),
         ("lsm", &["stim_interval_ms=20", "stim_length_ms=15", "readout_delay_ms=0"]),
@@ -88,7 +89,7 @@ fn bad_rows_are_errors_and_the_stepper_goes_on() {
                 let e = st.step(&row[1..], &mut out).unwrap_err().to_string();
                 assert!(e.contains("sample 5"), "{}: {e}", spec.name);
                 assert!(st.step(&row, &mut out[1..]).is_err(), "{}: short state buffer accepted", spec.name);
-                if ["esn", "lsm", "nvar"].contains(&spec.name) {
+                if ["esn", "lsm", "nvar", "gru"].contains(&spec.name) {
                     let mut bad = row.clone();
                     bad[2] = f64::NAN;
                     let e = st.step(&bad, &mut out).unwrap_err().to_string();

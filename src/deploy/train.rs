@@ -5,7 +5,7 @@ use super::format::{Bits, Body, Contact, DatasetInfo, EncodingPart, Linear, Prob
 use super::{probe, Estimator};
 use crate::data::split::Split;
 use crate::data::Dataset;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::experiment::plan::Terrain;
 use crate::experiment::{fit_trial, TrialSpec};
 use crate::metrics::{LegMetrics, Metrics};
@@ -45,6 +45,15 @@ fn round_metrics(m: Metrics) -> Metrics {
 pub fn train(spec: &TrainSpec) -> Result<Estimator> {
     let ds = spec.dataset;
     let model = reservoir::build(spec.kind, spec.params, spec.seed)?;
+    if model.trains() {
+        // the estimator file rebuilds the reservoir from (kind, params, seed) and stores only the
+        // readouts: a model whose own weights are trained per trial cannot be rebuilt from it
+        return Err(Error::param(
+            "model",
+            spec.kind,
+            "a model with fixed dynamics: this one trains its own weights, which the estimator file does not store",
+        ));
+    }
     let split = Split::chronological(ds.len(), spec.train_frac, 0.0, 10)?;
     let trial = TrialSpec { dataset: ds, split: split.clone(), ridge: spec.ridge, rls: spec.rls, faults: vec![] };
     let fitted = fit_trial(model.as_ref(), &trial)?;

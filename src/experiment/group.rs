@@ -19,6 +19,12 @@
 //!    run's, so `results.csv` is the same whatever the grouping (`tests/batch.rs`,
 //!    `tests/determinism.rs`).
 //!
+//! 4. **One training per distinct training rows.** A model that trains its own weights (the
+//!    GRU, `Reservoir::trains`) is trained once per run identity, and runs of one model
+//!    identity whose training rows have the same encoded inputs bit for bit (a seed's test-time
+//!    faults) share that training; each then runs its own inputs through the trained model (no
+//!    shared prefix: the trained model is a different object per training).
+//!
 //! Groups run in parallel (rayon); the results come back in chunk order, so the runner appends
 //! rows in plan order as before. A group's measured run time is shared evenly by its trials
 //! (`timings.csv`, outside the determinism contract).
@@ -26,15 +32,16 @@
 use std::sync::OnceLock;
 use std::time::Instant;
 
+use ndarray::{s, Array2};
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::reservoir::{run_all, run_shared, Kinds};
+use crate::reservoir::{run_all, run_shared, Kinds, Reservoir, Trained};
 use crate::results::{canonical_params, REFERENCE_KIND};
 
 use super::plan::{Terrain, Trial};
 use super::runner::{complete, execute, prepare, wrap, Executed};
-use super::trial::{finish_trial, trial_inputs, TrialSpec};
+use super::trial::{finish_trial, train_model, trial_inputs, TrialSpec};
 use crate::readout::Ridge;
 
 /// Distinct runs of one kind per pass, unless `RESBENCH_BATCH` (an integer 1–64) says otherwise.
@@ -130,6 +137,62 @@ pub fn execute_chunk(chunk: &[&Trial], kinds: &Kinds, terrains: &[Terrain], done
     results.into_iter().map(|r| r.expect("every trial of the chunk is in one pass")).collect()
 }
 
+/// One training of a pass: the trained model, its measured seconds and the trials that use it.
+struct Training {
+    trained: Trained,
+    secs: f64,
+    trials: usize,
+}
+
+/// A pass's prepared runs: the trials sharing the run, the model, the spec and the inputs.
+type Ready<'a, 'b> = Vec<(&'a [usize], (Box<dyn Reservoir>, TrialSpec<'b>, Array2<f64>))>;
+
+/// The trainings of a pass's models that train their own weights (`Reservoir::trains`): one per
+/// distinct (model identity, training rows' encoded inputs bit for bit), so that a seed's
+/// test-time fault runs, whose training rows are the clean run's, share one training. Returns
+/// the trainings, for each run the training it uses
+/// (`None`: a fixed reservoir), and the runs whose training failed (redone alone, so that each
+/// trial reports its error).
+fn train_pass(chunk: &[&Trial], ready: &Ready) -> (Vec<Training>, Vec<Option<usize>>, Vec<usize>) {
+    let mut trainings: Vec<Training> = vec![];
+    let mut uses: Vec<Option<usize>> = vec![];
+    let mut failed = vec![];
+    for (j, (members, (model, spec, x))) in ready.iter().enumerate() {
+        if !model.trains() {
+            uses.push(None);
+            continue;
+        }
+        let rows = x.slice(s![spec.split.train.clone(), ..]);
+        let id = model_identity(chunk[members[0]]);
+        let same = (0..j).find_map(|i| {
+            let k = uses[i]?;
+            let (m2, (_, s2, x2)) = &ready[i];
+            let rows2 = x2.slice(s![s2.split.train.clone(), ..]);
+            (model_identity(chunk[m2[0]]) == id && rows2.dim() == rows.dim() && rows2.iter().zip(rows.iter()).all(|(a, b)| a.to_bits() == b.to_bits())).then_some(k)
+        });
+        match same {
+            Some(k) => {
+                trainings[k].trials += members.len();
+                uses.push(Some(k));
+            }
+            None => {
+                let t0 = Instant::now();
+                match train_model(model.as_ref(), spec, x.view()) {
+                    Ok(Some(t)) => {
+                        trainings.push(Training { trained: t, secs: t0.elapsed().as_secs_f64(), trials: members.len() });
+                        uses.push(Some(trainings.len() - 1));
+                    }
+                    Ok(None) | Err(_) => {
+                        failed.push(j);
+                        uses.push(None);
+                    }
+                }
+            }
+        }
+    }
+    (trainings, uses, failed)
+}
+
 /// One pass: `runs[j]` lists the chunk positions of the trials sharing run j. A run whose
 /// preparation or run fails is redone trial by trial on the single path ([`execute`]), so that
 /// each trial reports exactly the error it reports alone.
@@ -153,8 +216,18 @@ fn execute_pass(chunk: &[&Trial], runs: &[&[usize]], kinds: &Kinds, terrains: &[
             Err(_) => out.extend(alone(members)),
         }
     }
-    let group: Vec<_> = ready.iter().map(|(_, (m, _, x))| (m.as_ref(), x.view())).collect();
-    let shared = ready.len() > 1 && ready.windows(2).all(|w| model_identity(chunk[w[0].0[0]]) == model_identity(chunk[w[1].0[0]]));
+    // models that train their own weights: one training per distinct training rows
+    let (trainings, uses, failed) = train_pass(chunk, &ready);
+    for &j in failed.iter().rev() {
+        out.extend(alone(ready.remove(j).0));
+    }
+    let uses: Vec<Option<usize>> = uses.into_iter().enumerate().filter(|(j, _)| !failed.contains(j)).map(|(_, u)| u).collect();
+    // the model each run runs: its trained model, or the built one
+    let models: Vec<&dyn Reservoir> = ready.iter().zip(&uses).map(|((_, (m, _, _)), u)| u.map_or(m.as_ref(), |k| trainings[k].trained.model.as_ref())).collect();
+    let group: Vec<_> = ready.iter().zip(&models).map(|((_, (_, _, x)), m)| (*m, x.view())).collect();
+    let shared = ready.len() > 1
+        && uses.iter().all(|u| u.is_none())
+        && ready.windows(2).all(|w| model_identity(chunk[w[0].0[0]]) == model_identity(chunk[w[1].0[0]]));
     let ran = if shared {
         let inputs: Vec<_> = group.iter().map(|(_, x)| *x).collect();
         run_shared(group[0].0, &inputs)
@@ -162,17 +235,29 @@ fn execute_pass(chunk: &[&Trial], runs: &[&[usize]], kinds: &Kinds, terrains: &[
         run_all(&group)
     };
     let trials: usize = ready.iter().map(|(members, _)| members.len()).sum();
-    let run_s = start.elapsed().as_secs_f64() / trials.max(1) as f64;
-    for ((members, (model, spec, _)), run) in ready.iter().zip(ran) {
+    let train_total: f64 = trainings.iter().map(|t| t.secs).sum();
+    let run_s = (start.elapsed().as_secs_f64() - train_total).max(0.0) / trials.max(1) as f64;
+    for (j, ((members, (_, spec, _)), run)) in ready.iter().zip(ran).enumerate() {
         let Ok(run) = run else {
             out.extend(alone(members));
             continue;
         };
+        let m = models[j];
+        // a shared training's time, evenly over the trials that used it
+        let train_s = uses[j].map_or(0.0, |k| trainings[k].secs / trainings[k].trials.max(1) as f64);
         for &i in members.iter() {
             let t = chunk[i];
             // same dataset, split and faults as the run's first trial: only the ridge differs
             let spec = TrialSpec { ridge: Ridge { ridge: t.model.ridge }, ..spec.clone() };
-            let r = finish_trial(model.as_ref(), &spec, run.clone(), run_s).map_err(|e| wrap(t, e)).and_then(|o| complete(t, model.as_ref(), &spec, o));
+            let r = finish_trial(m, &spec, run.clone(), run_s, train_s)
+                .map(|mut o| {
+                    if let Some(k) = uses[j] {
+                        o.curve = trainings[k].trained.curve.clone();
+                    }
+                    o
+                })
+                .map_err(|e| wrap(t, e))
+                .and_then(|o| complete(t, m, &spec, o));
             out.push((i, r));
         }
     }

@@ -2,7 +2,8 @@
 //! `<out>/results.csv` as they finish, in plan order.
 //!
 //! Determinism: trials are computed in parallel in fixed-size chunks of the plan; each chunk's
-//! rows are appended in plan order once the chunk is done. Every trial is a pure function of its
+//! rows are appended in plan order once the chunk is done (with their timings, and the training
+//! curves of models that train their own weights in `training.csv`). Every trial is a pure function of its
 //! spec (seeded streams, single-threaded BLAS), so `results.csv` is byte-identical whatever
 //! `RAYON_NUM_THREADS`. Measured times go to `timings.csv`, outside the determinism contract.
 //!
@@ -16,8 +17,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::error::{Error, Result};
 use crate::readout::Ridge;
-use crate::reservoir::{Kinds, Reservoir};
-use crate::results::store::{self, ResultRow, Timing, RESULTS, TIMINGS};
+use crate::reservoir::{Epoch, Kinds, Reservoir};
+use crate::results::store::{self, ResultRow, Timing, RESULTS, TIMINGS, TRAINING};
 use crate::results::{Part, Trace, REFERENCE_KIND};
 
 use super::plan::{Terrain, Trial};
@@ -42,16 +43,17 @@ struct Done {
     row: ResultRow,
     timing: Timing,
     trace: Option<Trace>,
+    curve: Vec<Epoch>,
 }
 
-/// A trial's row, timing and trace.
-pub type Executed = (ResultRow, Timing, Option<Trace>);
+/// A trial's row, timing, trace and training curve (empty for a fixed reservoir).
+pub type Executed = (ResultRow, Timing, Option<Trace>, Vec<Epoch>);
 
 /// Run one trial and turn it into a results row (and a trace if asked for).
 pub fn execute(t: &Trial, kinds: &Kinds, terrains: &[Terrain]) -> Result<Executed> {
     if t.model.kind == REFERENCE_KIND {
         let (row, timing) = super::reference::execute(t, &terrains[t.terrain].data).map_err(|e| wrap(t, e))?;
-        return Ok((row, timing, None));
+        return Ok((row, timing, None, vec![]));
     }
     let (model, spec) = prepare(t, kinds, terrains)?;
     let o = run_trial(model.as_ref(), &spec).map_err(|e| wrap(t, e))?;
@@ -92,7 +94,8 @@ pub(super) fn complete(t: &Trial, model: &dyn Reservoir, spec: &TrialSpec, o: Tr
         contact: Some(o.contact),
         ..t.row()
     };
-    let timing = Timing { key: t.key.clone(), run_s: o.timings.run_s, fit_s: o.timings.fit_s, samples: n };
+    // fit_s on disk: every training of the trial, the model's own (models that train) and the readouts
+    let timing = Timing { key: t.key.clone(), run_s: o.timings.run_s, fit_s: o.timings.fit_s + o.timings.train_s, samples: n };
     let trace = t.trace.as_ref().map(|_| {
         let washout = model.washout();
         let mut faulty = vec![false; n];
@@ -117,7 +120,7 @@ pub(super) fn complete(t: &Trial, model: &dyn Reservoir, spec: &TrialSpec, o: Tr
             .collect();
         Trace { t_s: ds.t_s.to_vec(), part, faulty, target: o.target.clone(), pred: o.prediction.clone() }
     });
-    Ok((row, timing, trace))
+    Ok((row, timing, trace, o.curve))
 }
 
 /// Keys already in the results file.
@@ -129,6 +132,7 @@ pub fn done_keys(out: &Path) -> Result<HashSet<String>> {
 pub fn run(trials: &[Trial], kinds: &Kinds, terrains: &[Terrain], out: &Path, label: &str) -> Result<RunStats> {
     store::repair(&out.join(RESULTS))?;
     store::repair(&out.join(TIMINGS))?;
+    store::repair(&out.join(TRAINING))?;
     let done = done_keys(out)?;
     let mut seen = HashSet::new();
     let mut stats = RunStats::default();
@@ -154,10 +158,11 @@ pub fn run(trials: &[Trial], kinds: &Kinds, terrains: &[Terrain], out: &Path, la
     for chunk in todo.chunks(CHUNK) {
         let results: Vec<Result<Done>> = super::group::execute_chunk(chunk, kinds, terrains, &|n| bar.inc(n as u64))
             .into_iter()
-            .map(|r| r.map(|(row, timing, trace)| Done { row, timing, trace }))
+            .map(|r| r.map(|(row, timing, trace, curve)| Done { row, timing, trace, curve }))
             .collect();
         let mut rows = vec![];
         let mut timings = vec![];
+        let mut curves = vec![];
         let mut failure = None;
         for (t, r) in chunk.iter().zip(results) {
             match r {
@@ -168,6 +173,7 @@ pub fn run(trials: &[Trial], kinds: &Kinds, terrains: &[Terrain], out: &Path, la
                     if !done.contains(&t.key) {
                         rows.push(d.row);
                         timings.push(d.timing);
+                        curves.push((t.key.as_str(), d.curve));
                     }
                 }
                 Err(e) => {
@@ -178,6 +184,8 @@ pub fn run(trials: &[Trial], kinds: &Kinds, terrains: &[Terrain], out: &Path, la
         }
         store::append(&out.join(RESULTS), &rows)?;
         store::append_timings(&out.join(TIMINGS), &timings)?;
+        let curves: Vec<(&str, &[Epoch])> = curves.iter().filter(|(_, c)| !c.is_empty()).map(|(k, c)| (*k, c.as_slice())).collect();
+        store::append_curves(&out.join(TRAINING), &curves)?;
         stats.ran += rows.len();
         if let Some(e) = failure {
             bar.abandon();

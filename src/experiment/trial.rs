@@ -2,8 +2,10 @@
 //!
 //! 1. torques are copied and the scenario's faults applied in physical units (N·m);
 //! 2. the model's encoding is fitted on the *fault-free* training torques and applied;
-//! 3. the reservoir runs once over the whole sequence from a fresh state (train then test, as
-//!    the paper's single NEST simulation);
+//! 3. a model that trains its own weights (`Reservoir::trains`, the GRU) is trained on the
+//!    encoded inputs and scaled targets of the training rows only (`reservoir::trained`); then
+//!    the reservoir (or the trained model) runs once over the whole sequence from a fresh state
+//!    (train then test, as the paper's single NEST simulation);
 //! 4. targets are min–max scaled per leg with training statistics;
 //! 5. the readout (ridge, or RLS run once over the same rows in order) is fitted on the training
 //!    states (washout dropped) and predicts every sample; metrics are computed on the train,
@@ -27,7 +29,7 @@ use crate::error::{Error, Result};
 use crate::metrics::{metrics, Metrics};
 use crate::readout::contact::{self, ContactScore};
 use crate::readout::{FittedRidge, Ridge, Rls, RlsState, Solver};
-use crate::reservoir::{Ops, Reservoir, Run};
+use crate::reservoir::{Epoch, Ops, Reservoir, Run, Supervision, Trained};
 use crate::scenario::Fault;
 
 /// What to run.
@@ -52,6 +54,8 @@ pub struct Timings {
     pub run_s: f64,
     /// Ridge fit.
     pub fit_s: f64,
+    /// Training of the model's own weights (models that train; 0 for a fixed reservoir).
+    pub train_s: f64,
 }
 
 /// What one trial produced.
@@ -71,7 +75,8 @@ pub struct TrialOutcome {
     pub states: Array2<f64>,
     /// Work done by the reservoir run.
     pub ops: Ops,
-    /// Trainable readout weights (including bias).
+    /// Trained parameters: the readout's weights (including bias) plus, for a model that trains
+    /// its own weights, those (`Reservoir::trained_params`).
     pub trainable_params: usize,
     /// True when every state is zero (e.g. an entirely silent liquid): the readout can only
     /// predict its bias, and R is 0 by definition.
@@ -80,6 +85,8 @@ pub struct TrialOutcome {
     pub timings: Timings,
     /// Contact detection on the test part: accuracy and F1 per leg (FR, HR, FL, HL).
     pub contact: [ContactScore; N_LEGS],
+    /// The training curve of a model that trains its own weights (empty otherwise).
+    pub curve: Vec<Epoch>,
 }
 
 /// A trial with what it fitted.
@@ -109,8 +116,18 @@ pub fn run_trial(model: &dyn Reservoir, spec: &TrialSpec) -> Result<TrialOutcome
 pub fn fit_trial(model: &dyn Reservoir, spec: &TrialSpec) -> Result<FittedTrial> {
     let start = Instant::now();
     let (encoding, inputs) = encoded_inputs(model, spec)?;
-    let run = model.run(inputs.view())?;
-    let (outcome, r) = finish(model, spec, run, start.elapsed().as_secs_f64())?;
+    let encode_s = start.elapsed().as_secs_f64();
+    let t0 = Instant::now();
+    let trained = train_model(model, spec, inputs.view())?;
+    let train_s = t0.elapsed().as_secs_f64();
+    let m = trained.as_ref().map_or(model, |t| t.model.as_ref());
+    let t1 = Instant::now();
+    let run = m.run(inputs.view())?;
+    let run_s = encode_s + t1.elapsed().as_secs_f64();
+    let (mut outcome, r) = finish(m, spec, run, run_s, train_s)?;
+    if let Some(t) = trained {
+        outcome.curve = t.curve;
+    }
     Ok(FittedTrial {
         outcome,
         encoding,
@@ -155,9 +172,25 @@ fn encoded_inputs(model: &dyn Reservoir, spec: &TrialSpec) -> Result<(FittedEnco
     Ok((enc, inputs))
 }
 
-/// Steps 4–6 on the reservoir `run` of [`trial_inputs`] (which took `run_s` seconds).
-pub fn finish_trial(model: &dyn Reservoir, spec: &TrialSpec, run: Run, run_s: f64) -> Result<TrialOutcome> {
-    finish(model, spec, run, run_s).map(|(o, _)| o)
+/// Step 3's training, for a model that trains its own weights (`Reservoir::trains`): trained
+/// on the encoded `inputs` and the min–max scaled targets of `spec.split.train` only (scaled as
+/// step 4 scales them), never a validation or test row. `None` for a fixed reservoir.
+pub fn train_model(model: &dyn Reservoir, spec: &TrialSpec, inputs: ArrayView2<f64>) -> Result<Option<Trained>> {
+    if !model.trains() {
+        return Ok(None);
+    }
+    let rows = spec.split.train.clone();
+    let grf = spec.dataset.grf.slice(s![rows.clone(), ..]);
+    let targets = MinMax::fit(grf).apply(grf);
+    let sup = Supervision { inputs: inputs.slice(s![rows, ..]), targets: targets.view() };
+    model.train(&sup).map(Some)
+}
+
+/// Steps 4–6 on the `run` of [`trial_inputs`] by `model` (the trained model of
+/// [`train_model`] for a model that trains), which took `run_s` seconds after `train_s` seconds
+/// of training.
+pub fn finish_trial(model: &dyn Reservoir, spec: &TrialSpec, run: Run, run_s: f64, train_s: f64) -> Result<TrialOutcome> {
+    finish(model, spec, run, run_s, train_s).map(|(o, _)| o)
 }
 
 /// The readouts and scaler a trial fitted, beside its outcome.
@@ -170,7 +203,7 @@ struct Readouts {
 }
 
 /// As [`finish_trial`], keeping what was fitted.
-fn finish(model: &dyn Reservoir, spec: &TrialSpec, run: Run, run_s: f64) -> Result<(TrialOutcome, Readouts)> {
+fn finish(model: &dyn Reservoir, spec: &TrialSpec, run: Run, run_s: f64, train_s: f64) -> Result<(TrialOutcome, Readouts)> {
     let ds = spec.dataset;
     let n = ds.len();
     let split = &spec.split;
@@ -193,13 +226,14 @@ fn finish(model: &dyn Reservoir, spec: &TrialSpec, run: Run, run_s: f64) -> Resu
         val: scored.val,
         test: scored.test,
         silent: run.states.iter().all(|v| *v == 0.0),
-        trainable_params: scored.trainable_params,
+        trainable_params: scored.trainable_params + model.trained_params(),
         ops: run.ops,
         states: run.states,
         target: scored.target,
         prediction: scored.prediction,
-        timings: Timings { run_s, fit_s },
+        timings: Timings { run_s, fit_s, train_s },
         contact: scored.contact,
+        curve: vec![],
     };
     let r = Readouts {
         scaler: scored.scaler,

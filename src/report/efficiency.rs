@@ -4,14 +4,15 @@
 //! ```text
 //! model, kind, params, ridge, neurons, state_dim, trainable_params, fixed_params,
 //! synaptic_events_per_sample, neuron_updates_per_sample, multiply_adds_per_sample,
-//! ops_per_sample, energy_per_estimate_nj, time_per_sample_us
+//! ops_per_sample, energy_per_estimate_nj, time_per_sample_us, train_time_s
 //! ```
 //!
 //! Operations are `Run::ops` divided by the samples run (synaptic events + neuron updates for
 //! spiking models, multiply-adds for rate models); energy per estimate is [`super::energy`]'s
 //! estimate from those counts and the readout, mean over the seeds; time is the measured reservoir-run time
-//! (encoding + run, `timings.csv`) per sample, mean over the seeds — the only non-deterministic
-//! column of the report.
+//! (encoding + run, `timings.csv`) per sample, mean over the seeds; training time is the measured
+//! `fit_s` of a trial (the model's own training, for models that train, and the readout fits),
+//! mean over the seeds — the two non-deterministic columns of the report.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -40,11 +41,14 @@ pub struct Cost {
     /// Estimated energy per estimate (nJ), [`super::energy`].
     pub energy_nj: f64,
     pub time_us: f64,
+    /// Measured training seconds per trial (model and readouts).
+    pub train_s: f64,
 }
 
 /// Costs of every selected model with clean final rows.
 pub fn costs(ctx: &Ctx) -> Vec<Cost> {
     let times: HashMap<&str, f64> = ctx.timings.iter().map(|t| (t.key.as_str(), 1e6 * t.run_s / t.samples.max(1) as f64)).collect();
+    let fits: HashMap<&str, f64> = ctx.timings.iter().map(|t| (t.key.as_str(), t.fit_s)).collect();
     ctx.selected
         .iter()
         .filter_map(|m| {
@@ -53,6 +57,7 @@ pub fn costs(ctx: &Ctx) -> Vec<Cost> {
             let n = |r: &&crate::results::ResultRow| (r.n_train + r.n_val + r.n_test) as f64;
             let per = |f: fn(&crate::results::ResultRow) -> u64| mean_sd(&rows.iter().map(|r| f(r) as f64 / n(r)).collect::<Vec<_>>()).0;
             let t: Vec<f64> = rows.iter().filter_map(|r| times.get(r.key.as_str()).copied()).collect();
+            let f: Vec<f64> = rows.iter().filter_map(|r| fits.get(r.key.as_str()).copied()).collect();
             Some(Cost {
                 model: m.name.clone(),
                 kind: m.kind.clone(),
@@ -68,6 +73,7 @@ pub fn costs(ctx: &Ctx) -> Vec<Cost> {
                 ops_per_sample: mean_sd(&rows.iter().map(|r| r.ops_per_sample).collect::<Vec<_>>()).0,
                 energy_nj: mean_sd(&rows.iter().map(|r| super::energy::of_row(r)).collect::<Vec<_>>()).0,
                 time_us: mean_sd(&t).0,
+                train_s: mean_sd(&f).0,
             })
         })
         .collect()
@@ -91,6 +97,7 @@ pub fn write(ctx: &Ctx, path: &Path) -> Result<Vec<Cost>> {
         .num("ops_per_sample", |x| x.ops_per_sample)
         .num("energy_per_estimate_nj", |x| x.energy_nj)
         .num("time_per_sample_us", |x| x.time_us)
+        .num("train_time_s", |x| x.train_s)
         .write(path)?;
     Ok(c)
 }

@@ -5,12 +5,14 @@
 //! ```text
 //! E = synaptic_events · E_syn + neuron_updates · E_upd          (spiking reservoir on Loihi)
 //!   + multiply_adds · E_mac                                      (rate reservoir on a CPU/MCU)
-//!   + trainable_params · E_mac                                   (the linear readout, every model)
+//!   + 4 · (state_dim + 1) · E_mac                                (the linear readout, every model)
 //! ```
 //!
 //! The formula is the same for every model (nothing here names a kind): a spiking model counts no
 //! multiply-adds, a rate model no events or updates. The readout (4 legs × (state_dim + 1)
-//! weights) is one multiply-add per trainable parameter and estimate.
+//! weights) is one multiply-add per readout weight and estimate. For a fixed reservoir these are
+//! all its trainable parameters; a model that trains its own weights (the GRU) has more, whose
+//! inference work is already in its multiply-adds.
 
 use crate::results::ResultRow;
 
@@ -37,7 +39,9 @@ pub fn per_estimate_nj(synaptic_events: f64, neuron_updates: f64, multiply_adds:
 /// [`per_estimate_nj`] of one result row (its counts over all samples it ran).
 pub fn of_row(r: &ResultRow) -> f64 {
     let n = (r.n_train + r.n_val + r.n_test).max(1) as f64;
-    per_estimate_nj(r.synaptic_events as f64 / n, r.neuron_updates as f64 / n, r.multiply_adds as f64 / n, r.trainable_params as f64)
+    // the GRF readout's weights (never more than the row's trainable parameters)
+    let readout = (crate::data::channels::N_LEGS * (r.state_dim + 1)).min(r.trainable_params);
+    per_estimate_nj(r.synaptic_events as f64 / n, r.neuron_updates as f64 / n, r.multiply_adds as f64 / n, readout as f64)
 }
 
 #[cfg(test)]

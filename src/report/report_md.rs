@@ -111,11 +111,11 @@ pub fn render(ctx: &Ctx, t1: &[Cell], t2: &[FaultCell], grid: &[GridCell], eff: 
 
     s.push_str(&super::contact::section(ctx));
 
-    let _ = writeln!(s, "## Efficiency (`efficiency.csv`)\n\n| model | neurons | state dim | trainable | fixed | ops / sample | energy / estimate (nJ) | time / sample (µs) |\n|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "## Efficiency (`efficiency.csv`)\n\n| model | neurons | state dim | trainable | fixed | ops / sample | energy / estimate (nJ) | time / sample (µs) | training / trial (s) |\n|---|---|---|---|---|---|---|---|---|");
     for e in eff {
-        let _ = writeln!(s, "| {} | {} | {} | {} | {} | {:.0} | {:.1} | {:.2} |", e.model, e.neurons, e.state_dim, e.trainable, e.fixed, e.ops_per_sample, e.energy_nj, e.time_us);
+        let _ = writeln!(s, "| {} | {} | {} | {} | {} | {:.0} | {:.1} | {:.2} | {:.3} |", e.model, e.neurons, e.state_dim, e.trainable, e.fixed, e.ops_per_sample, e.energy_nj, e.time_us, e.train_s);
     }
-    let _ = writeln!(s, "\nOps: synaptic events + neuron updates (spiking) or multiply-adds (rate models), from `Run::ops`. {} Time: measured reservoir run per sample on this machine (not deterministic).\n", super::energy::CAPTION);
+    let _ = writeln!(s, "\nOps: synaptic events + neuron updates (spiking) or multiply-adds (rate models), from `Run::ops`. {} Time: measured reservoir run per sample on this machine (not deterministic). Training: measured seconds per trial of everything trained, the model's own weights (models that train them, e.g. a GRU) and the readouts.\n", super::energy::CAPTION);
 
     if !grid.is_empty() {
         let best = grid.iter().min_by(|a, b| a.mse.0.total_cmp(&b.mse.0)).expect("non-empty");

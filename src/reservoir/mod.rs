@@ -20,6 +20,8 @@
 //! [`stream`] for that contract.
 
 pub mod esn;
+#[cfg(feature = "gru")]
+pub mod gru;
 pub mod identity;
 pub mod input_shares;
 pub mod kinds;
@@ -32,6 +34,7 @@ pub mod space;
 pub mod spikes;
 pub mod stream;
 pub mod tdl;
+pub mod trained;
 
 use std::ops::Range;
 
@@ -47,6 +50,7 @@ pub use registry::{build, build_for, find, ModelSpec, REGISTRY};
 pub use space::SearchSpace;
 pub use spikes::SpikeTrace;
 pub use stream::Stepper;
+pub use trained::{Epoch, Supervision, Trained};
 
 /// Work done by one run, for the efficiency table.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -136,8 +140,8 @@ pub trait Reservoir: Send + Sync {
     fn input_shares(&self, _inputs: ArrayView2<f64>) -> Result<Option<InputShares>> {
         Ok(None)
     }
-    /// A baseline without a reservoir (its state is a fixed function of the inputs): the report
-    /// names the baselines apart. Default: false.
+    /// A baseline without a reservoir and without neurons (its state is a fixed function of the
+    /// inputs): the report names the baselines apart. Default: false.
     fn is_baseline(&self) -> bool {
         false
     }
@@ -155,6 +159,23 @@ pub trait Reservoir: Send + Sync {
     fn record_spikes(&self, inputs: ArrayView2<f64>, keep: Range<usize>) -> Result<Option<SpikeTrace>> {
         let _ = (inputs, keep);
         Ok(None)
+    }
+    /// True for a model whose own weights are trained on each trial's training rows (`gru`): the
+    /// trial calls [`Reservoir::train`] and runs the model it returns ([`trained`]). Default
+    /// false: a fixed reservoir, only the readout is trained.
+    fn trains(&self) -> bool {
+        false
+    }
+    /// Train on one trial's training rows and return the trained model (same kind, sizes,
+    /// encoding and washout) with its training curve. Called only when [`Reservoir::trains`];
+    /// the default is an error.
+    fn train(&self, _sup: &Supervision) -> Result<Trained> {
+        Err(crate::error::Error::param("model", self.name(), "a model that trains its own weights (`Reservoir::trains`)"))
+    }
+    /// Parameters trained inside the model by [`Reservoir::train`] (the readout's are counted by
+    /// the trial). Default 0.
+    fn trained_params(&self) -> usize {
+        0
     }
     /// A stepper at the fresh start of `run`: stepping the rows of `inputs` one at a time
     /// gives `run(inputs).states` bit for bit ([`stream`] has the contract). Every registered

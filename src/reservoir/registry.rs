@@ -28,10 +28,15 @@ pub static REGISTRY: &[ModelSpec] = &[
     super::tdl::SPEC,
     super::lif::SPEC,
     super::nvar::SPEC,
+    #[cfg(feature = "gru")]
+    super::gru::SPEC,
 ];
 
 /// The spec of a registered model.
 pub fn find(name: &str) -> Result<&'static ModelSpec> {
+    if cfg!(not(feature = "gru")) && name == "gru" {
+        return Err(Error::param("kind", name, "a kind of this build: `gru` needs the cargo feature `gru` (on by default; this build used --no-default-features)"));
+    }
     REGISTRY.iter().find(|s| s.name == name).ok_or_else(|| Error::UnknownModel {
         name: name.to_string(),
         known: REGISTRY.iter().map(|s| s.name).collect::<Vec<_>>().join(", "),

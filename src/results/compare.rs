@@ -8,7 +8,7 @@ use std::path::Path;
 use crate::error::{Error, Result};
 
 /// Columns that hold measured times (never part of the determinism contract).
-pub const MEASURED_COLUMNS: [&str; 1] = ["time_per_sample_us"];
+pub const MEASURED_COLUMNS: [&str; 2] = ["time_per_sample_us", "train_time_s"];
 
 /// How two results files compare.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]

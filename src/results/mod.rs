@@ -1,6 +1,6 @@
 //! The on-disk formats of a run, below both the harness (`crate::experiment`, which writes them)
 //! and the report (`crate::report`, which reads them): the results store `results.csv` and
-//! `timings.csv` ([`store`]), the figure trials' time series ([`traces`]) and a spiking model's
+//! `timings.csv` and the training curves `training.csv` ([`store`]), the figure trials' time series ([`traces`]) and a spiking model's
 //! spike trace ([`spikes`]), plus the names they share: the canonical text of a parameter table
 //! (part of every trial key and row), the parts of a split and the roles of a frontier point.
 
@@ -12,7 +12,7 @@ pub mod traces;
 use crate::reservoir::ParamMap;
 
 pub use spikes::SpikeTrace;
-pub use store::{ResultRow, Timing, RESULTS, TIMINGS};
+pub use store::{ResultRow, Timing, RESULTS, TIMINGS, TRAINING};
 pub use traces::Trace;
 
 /// File name of the config copy inside the output directory (what `resbench report` reads).

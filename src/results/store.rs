@@ -28,6 +28,7 @@ use crate::data::channels::{LEGS, N_LEGS};
 use crate::readout::contact::ContactScore;
 use crate::error::{Error, Result};
 use crate::metrics::{LegMetrics, Metrics};
+use crate::reservoir::Epoch;
 
 use super::Part;
 
@@ -354,6 +355,42 @@ pub fn read_timings(path: &Path) -> Result<Vec<Timing>> {
                 fit_s: f[2].parse().map_err(|_| bad())?,
                 samples: f[3].parse().map_err(|_| bad())?,
             })
+        })
+        .collect()
+}
+
+/// File name of the training curves of models that train their own weights.
+pub const TRAINING: &str = "training.csv";
+
+/// Append the training curves of trials (`key`, one row per epoch), like the timings outside
+/// the determinism contract of `results.csv` (the curve is reproducible on one machine only).
+pub fn append_curves(path: &Path, curves: &[(&str, &[Epoch])]) -> Result<()> {
+    let lines: Vec<String> = curves
+        .iter()
+        .flat_map(|(key, c)| c.iter().map(move |e| format!("{key},{},{:e},{:e},{:e}", e.epoch, e.train_mse, e.val_mse, e.lr)))
+        .collect();
+    append_lines(path, "key,epoch,train_mse,val_mse,lr", &lines)
+}
+
+/// Read training curves (missing file = none): (key, epoch) in file order.
+pub fn read_curves(path: &Path) -> Result<Vec<(String, Epoch)>> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(vec![]),
+        Err(e) => return Err(Error::io(path, e)),
+    };
+    text.lines()
+        .enumerate()
+        .skip(1)
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(i, l)| {
+            let f: Vec<&str> = l.split(',').collect();
+            let bad = || Error::data(path, format!("row {}: expected key,epoch,train_mse,val_mse,lr", i + 1));
+            if f.len() != 5 {
+                return Err(bad());
+            }
+            let num = |s: &str| s.parse::<f64>().map_err(|_| bad());
+            Ok((f[0].to_string(), Epoch { epoch: f[1].parse().map_err(|_| bad())?, train_mse: num(f[2])?, val_mse: num(f[3])?, lr: num(f[4])? }))
         })
         .collect()
 }

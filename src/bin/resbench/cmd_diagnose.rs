@@ -22,6 +22,9 @@ pub fn main(a: Args) -> resbench::Result<()> {
     let opts = Options { samples: a.samples, max_lag: a.max_lag, ..Options::default() };
     let d = diagnostics::diagnose(model.as_ref(), &opts, a.model.seed)?;
     let m = &d.memory;
+    if model.trains() {
+        outln!("note: `{}` trains its own weights in every trial; these diagnostics are of its seeded initial (untrained) weights", model.name());
+    }
     outln!("model {} (seed {}): {} state features, numerical rank {}, {} samples", model.name(), a.model.seed, model.state_dim(), m.rank, m.samples);
     outln!("memory capacity MC = {:.3} (k = 0…{}; adjusted R², Jaeger 2001)", m.total, a.max_lag);
     let show: Vec<String> = m.per_lag.iter().take(11).enumerate().map(|(k, v)| format!("{k}:{v:.3}")).collect();

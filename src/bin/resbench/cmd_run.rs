@@ -38,7 +38,7 @@ pub fn main(a: Args) -> resbench::Result<()> {
         resbench::atomic_file::write(path, text.as_bytes())?;
     }
     outln!(
-        "model {} (seed {}) on {}: {} train / {} test samples, {} state features, {} readout weights",
+        "model {} (seed {}) on {}: {} train / {} test samples, {} state features, {} trained weights",
         model.name(),
         a.model.seed,
         a.fit.dataset.display(),
@@ -48,6 +48,13 @@ pub fn main(a: Args) -> resbench::Result<()> {
         out.trainable_params
     );
     out!("{}", leg_table(&[("learning", &out.train), ("test", &out.test)]));
+    if !out.curve.is_empty() {
+        let best = out.curve.iter().min_by(|a, b| a.val_mse.total_cmp(&b.val_mse)).map_or(0, |e| e.epoch);
+        outln!("training: {} epochs in {:.3} s (kept epoch {best}); epoch train_mse held_out_mse lr:", out.curve.len(), out.timings.train_s);
+        for e in &out.curve {
+            outln!("  {:>3} {:.5} {:.5} {:.2e}", e.epoch, e.train_mse, e.val_mse, e.lr);
+        }
+    }
     outln!("reservoir run {:.3} s, readout fit {:.3} s", out.timings.run_s, out.timings.fit_s);
     Ok(())
 }
