@@ -1,5 +1,5 @@
 //! Reservoir diagnostics against systems whose answers are known in closed form: a delay line
-//! of k taps remembers exactly k lags, the identity only lag 0, a linear ESN near the edge of
+//! of k taps remembers exactly k lags, NVAR its k strided taps, the identity only lag 0, a linear ESN near the edge of
 //! stability approaches the bound MC ≤ N (Jaeger 2001), states unrelated to the input have no
 //! memory once the finite-sample bias is corrected; the LSM's input shares account for every
 //! event its step loop delivers.
@@ -30,6 +30,28 @@ fn delay_line_of_k_taps_has_memory_capacity_k() {
         }
         // 51 − taps null lags, each adjusted R² with sd ≈ √(2·taps)/T: the sum is within 0.05.
         assert!((mc.total - taps as f64).abs() < 0.05, "{taps} taps: MC {}", mc.total);
+    }
+}
+
+/// NVAR's linear part is a delay line with strides: with delay k and strides s it remembers
+/// exactly the lags 0, s, …, (k−1)s; its quadratic monomials are even functions of the
+/// symmetric probe, uncorrelated with every u(t − j), so they add no linear memory. Its
+/// 12 identical channels make the state matrix highly rank-deficient (a regression test for the
+/// kernel-quality SVD, which has to treat the rounding noise left from equal columns as zero).
+#[test]
+fn nvar_remembers_its_strided_taps() {
+    for (delay, strides) in [(2usize, 1usize), (2, 3)] {
+        let sets = [format!("delay={delay}"), format!("strides={strides}")];
+        let d = diagnostics::diagnose(model("nvar", &[&sets[0], &sets[1]]).as_ref(), &Options::default(), 3).unwrap();
+        let taps: Vec<usize> = (0..delay).map(|j| j * strides).collect();
+        for (k, v) in d.memory.per_lag.iter().enumerate() {
+            if taps.contains(&k) {
+                assert!(*v > 1.0 - 1e-6, "delay {delay} strides {strides}: tap {k}: MC_k {v}");
+            } else {
+                assert!(v.abs() < 0.02, "delay {delay} strides {strides}: lag {k}: MC_k {v}");
+            }
+        }
+        assert!(d.ranks.kernel_quality >= delay, "{:?}", d.ranks);
     }
 }
 

@@ -7,9 +7,10 @@
 //! * its training curve has one entry per epoch with finite train and held-out MSE, and the
 //!   trial keeps the weights of the lowest held-out MSE;
 //! * the trained model streams: stepping gives `run`'s states bit for bit;
-//! * training sees only the trial's training rows: changing every validation and test row
-//!   (inputs and targets) leaves the trained weights, hence the training rows' states, unchanged;
-//! * the same seed and data give the same bits; the counts are the GRU's formula.
+//! * training sees only the trial's training rows: changing every test row (torques and GRFs)
+//!   leaves the trained network, hence the training rows' states, unchanged;
+//! * a second training on the same seed and data gives the same weights bit for bit; the counts
+//!   are the GRU's formula.
 
 #![cfg(feature = "gru")]
 
@@ -73,15 +74,13 @@ fn a_trained_gru_learns_a_delay_that_no_memoryless_model_can() {
 }
 
 #[test]
-fn the_trained_gru_streams_and_training_sees_only_training_rows() {
+fn the_trained_gru_streams_and_trains_deterministically() {
     let (n, n_train) = (700, 500);
     let (u, y) = delay_task(n, 5);
     let p = GruParams { hidden: 8, epochs: 3, batch: 4, ..GruParams::default() };
     let gru = Gru::new(&p, 1, 9).unwrap();
-    let train = |u: &Array2<f64>, y: &Array2<f64>| {
-        gru.train(&Supervision { inputs: u.slice(s![..n_train, ..]), targets: y.slice(s![..n_train, ..]) }).unwrap().model
-    };
-    let a = train(&u, &y);
+    let sup = Supervision { inputs: u.slice(s![..n_train, ..]), targets: y.slice(s![..n_train, ..]) };
+    let (a, fit) = gru.fit(&sup).unwrap();
     let states = a.run(u.view()).unwrap().states;
     // stepped = batch
     let mut st = a.start().unwrap();
@@ -90,19 +89,44 @@ fn the_trained_gru_streams_and_training_sees_only_training_rows() {
         st.step(&u.row(t).to_vec(), stepped.row_mut(t).as_slice_mut().unwrap()).unwrap();
     }
     assert_eq!(bits(&stepped), bits(&states), "stepped states of the trained GRU differ from its batch run");
-    // same data and seed → same bits
-    assert_eq!(bits(&train(&u, &y).run(u.view()).unwrap().states), bits(&states));
-    // every row after the training part changed: the same trained weights
-    let (mut u2, mut y2) = (u.clone(), y.clone());
-    u2.slice_mut(s![n_train.., ..]).mapv_inplace(|v| -v * 0.5);
-    y2.slice_mut(s![n_train.., ..]).fill(7.0);
-    let b = train(&u2, &y2);
-    let sb = b.run(u2.view()).unwrap().states;
-    assert_eq!(bits(&sb.slice(s![..n_train, ..]).to_owned()), bits(&states.slice(s![..n_train, ..]).to_owned()));
+    // the same data and seed → the same weights, bit for bit (a second training, not the memo)
+    let init = gru.weights().clone().with_head(1, 9);
+    let again = resbench::reservoir::gru::train::fit(init.clone(), &p, &sup, resbench::simd::Simd::chosen().unwrap()).unwrap();
+    let wbits = |w: &resbench::reservoir::gru::Weights| [&w.w_ih, &w.w_hh, &w.b_ih, &w.b_hh, &w.w_out, &w.b_out].iter().flat_map(|v| v.iter().map(|x| x.to_bits())).collect::<Vec<_>>();
+    assert_eq!(wbits(&again.weights), wbits(&fit.weights));
+    assert_eq!(wbits(a.weights()), wbits(&fit.weights));
     // a training row changed: other weights
     let mut u3 = u.clone();
     u3[[100, 0]] += 0.25;
-    assert_ne!(bits(&train(&u3, &y).run(u.view()).unwrap().states), bits(&states));
+    let sup3 = Supervision { inputs: u3.slice(s![..n_train, ..]), targets: y.slice(s![..n_train, ..]) };
+    assert!(wbits(&gru.fit(&sup3).unwrap().1.weights) != wbits(&fit.weights));
+}
+
+/// The trial hands the model its training rows only: two datasets that differ in every row after
+/// the training part (torques and GRFs) give the same trained network, hence bit-identical
+/// states on the training rows; a change inside the training part changes them.
+#[test]
+fn the_trial_trains_on_the_training_rows_only() {
+    let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/synthetic.csv"));
+    let ds = resbench::data::csv::read_dataset(path, 1).unwrap();
+    let split = Split::chronological(ds.len(), 0.8, 0.0, 10).unwrap();
+    let end = split.train.end;
+    let mut other = ds.clone();
+    other.torques.slice_mut(s![end.., ..]).mapv_inplace(|v| -0.5 * v);
+    other.grf.slice_mut(s![end.., ..]).mapv_inplace(|v| 2.0 * v + 1.0);
+    let mut inside = ds.clone();
+    inside.grf[[end / 2 + 7, 0]] += 5.0;
+    let p = resbench::reservoir::params::parse_sets(&["hidden=6", "epochs=3"]).unwrap();
+    let model = build("gru", &p, 4).unwrap();
+    let states = |d: &resbench::data::Dataset| {
+        let spec = TrialSpec { dataset: d, split: split.clone(), ridge: Ridge { ridge: 1e-3 }, rls: None, faults: vec![] };
+        run_trial(model.as_ref(), &spec).unwrap().states.slice(s![..end, ..]).to_owned()
+    };
+    let a = states(&ds);
+    assert!(bits(&states(&other)) == bits(&a), "test rows changed the trained network");
+    let b = states(&inside);
+    eprintln!("max |Δ state| after one training target changed: {:e}", (&b - &a).iter().fold(0.0f64, |m, v| m.max(v.abs())));
+    assert!(bits(&b) != bits(&a), "a training target did not change the trained network");
 }
 
 #[test]
@@ -126,7 +150,7 @@ fn the_trial_trains_the_gru_and_counts_every_trained_parameter() {
     assert!(o.test.mean.mse.is_finite());
     // the trial's states are the trained network's, not the initial weights'
     let inputs = resbench::experiment::trial::trial_inputs(model.as_ref(), &spec).unwrap();
-    assert_ne!(bits(&o.states), bits(&model.run(inputs.view()).unwrap().states));
+    assert!(bits(&o.states) != bits(&model.run(inputs.view()).unwrap().states), "the trial ran the untrained network");
     assert_eq!((model.neurons(), model.fixed_params(), model.state_dim()), (h, 0, h));
 }
 

@@ -69,9 +69,27 @@ fn singular_values(m: &Array2<f64>) -> Result<Vec<f64>> {
     let (rows, cols) = m.dim();
     let (a, r, c): (Vec<f64>, usize, usize) =
         if rows >= cols { (m.iter().copied().collect(), rows, cols) } else { (m.t().iter().copied().collect(), cols, rows) };
-    let svd = crate::linalg::ThinSvd::new(&a, r, c)
-        .ok_or_else(|| Error::numerical("kernel quality SVD", "the Jacobi sweeps did not converge"))?;
-    Ok(svd.s)
+    if let Some(svd) = crate::linalg::ThinSvd::new(&a, r, c) {
+        return Ok(svd.s);
+    }
+    // One-sided Jacobi need not converge on a matrix far below full rank whose columns are not
+    // exact copies (NVAR's monomials of 12 identical probe channels: 324 features, 5 distinct):
+    // the rounding noise left in the dependent columns is rotated against itself. The
+    // eigenvalues of the c × c Gram matrix AᵀA give the same singular values, √λ, to far better
+    // than the 1 % rank threshold; only then is this path taken, so every other model's numbers
+    // are the SVD's as before.
+    let mut g = crate::linalg::Square::zeros(c);
+    for i in 0..c {
+        for j in i..c {
+            let v: f64 = (0..r).map(|k| a[k * c + i] * a[k * c + j]).sum();
+            *g.at(i, j) = v;
+            *g.at(j, i) = v;
+        }
+    }
+    let eig = crate::linalg::SymEigen::new(&g).ok_or_else(|| Error::numerical("kernel quality SVD", "neither the Jacobi SVD nor the eigenvalues of AᵀA converged"))?;
+    let mut s: Vec<f64> = eig.values.iter().map(|l| l.max(0.0).sqrt()).collect();
+    s.sort_by(|x, y| y.total_cmp(x));
+    Ok(s)
 }
 
 /// KQ and GR of `model` with `streams` streams of `len` samples and noise amplitude `noise`.

@@ -1,6 +1,8 @@
 //! The diagnostics of a reproduction, `<out>/diagnostics.csv`: one row per selected model of
 //! the config (at the figure seed), plus the grid model with its y parameter at both ends of the
 //! grid (Fig. 4's flat direction), so the report can explain the results with these numbers.
+//! A model that trains its own weights in every trial (the GRU) is diagnosed at its seeded
+//! initial weights, and its row says so (`<model> (initial weights)`).
 //!
 //! Columns: `model, params, seed, neurons, state_dim, rank, mc, mc_lag0, mc_lags_1_5,
 //! mc_lags_6_k, kq, gr, streams, stream_len, share_liquid_e, share_liquid_i, share_encoders,
@@ -80,6 +82,8 @@ pub fn write(config: &Config, kinds: &Kinds, selected: &[ModelRun], out: &Path) 
     for m in models(config, selected) {
         let model = kinds.build(&m.kind, &m.params, crate::data::channels::N_TORQUES, seed)?;
         let d = diagnose(model.as_ref(), &opts, seed).map_err(|e| Error::numerical(&format!("diagnostics of `{}`", m.name), e.to_string()))?;
+        // a model that trains its own weights per trial is measured at its initial weights
+        let m = if model.trains() { ModelRun { name: format!("{} (initial weights)", m.name), ..m } } else { m };
         text.push_str(&row(&m, seed, model.neurons(), model.state_dim(), &d));
         text.push('\n');
     }

@@ -36,6 +36,7 @@
 //! bit-reproducible on one machine and thread count, not across CPUs (`train.rs`).
 
 pub mod cell;
+pub mod memo;
 pub mod params;
 pub mod search;
 pub mod train;
@@ -80,13 +81,23 @@ impl Gru {
         self.trained
     }
 
-    /// Train on `sup` (see `train.rs`); the trained model and its curve.
+    /// Train on `sup` (see `train.rs`); the trained model and its curve. A training is a
+    /// function of the parameters, the seed and the rows, so it is remembered ([`memo`]): the
+    /// trials that train on the same rows (Table I's clean run, its fault scenarios, Table III's
+    /// transfers from the same training set) share one training.
     pub fn fit(&self, sup: &Supervision) -> Result<(Gru, train::Fit)> {
+        let key = memo::Key::new(&self.p, self.seed, self.weights().d, sup);
+        if let Some(f) = memo::get(&key) {
+            return Ok((self.with_trained(&f)?, f));
+        }
         let init = self.weights().clone().with_head(sup.targets.ncols(), self.seed);
-        let kernel = Kernel::chosen()?;
-        let f = train::fit(init, &self.p, sup, kernel)?;
-        let g = Gru { p: self.p.clone(), seed: self.seed, cell: Cell::new(f.weights.clone(), kernel), trained: true };
-        Ok((g, f))
+        let f = train::fit(init, &self.p, sup, Kernel::chosen()?)?;
+        memo::put(key, &f);
+        Ok((self.with_trained(&f)?, f))
+    }
+
+    fn with_trained(&self, f: &train::Fit) -> Result<Gru> {
+        Ok(Gru { p: self.p.clone(), seed: self.seed, cell: Cell::new(f.weights.clone(), Kernel::chosen()?), trained: true })
     }
 }
 

@@ -150,6 +150,7 @@ pub fn held_out_mse(c: &Cell, sup: &Supervision, fit: usize) -> f64 {
 }
 
 /// What one training produced.
+#[derive(Debug, Clone)]
 pub struct Fit {
     pub weights: Weights,
     pub curve: Vec<Epoch>,
