@@ -13,7 +13,8 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::results::store::{self, ResultRow, Timing, RESULTS, TIMINGS};
+use crate::reservoir::Epoch;
+use crate::results::store::{self, ResultRow, Timing, RESULTS, TIMINGS, TRAINING};
 
 use super::harness::Harness;
 use super::shard::{self, Found};
@@ -27,6 +28,8 @@ const SHOWN: usize = 12;
 pub struct Pool {
     rows: HashMap<String, (ResultRow, usize)>,
     timings: HashMap<String, Timing>,
+    /// Training curves of models that train their own weights, by key.
+    curves: HashMap<String, Vec<Epoch>>,
     dirs: Vec<PathBuf>,
 }
 
@@ -51,6 +54,13 @@ impl Pool {
             for t in store::read_timings(&tim)? {
                 pool.timings.insert(t.key.clone(), t);
             }
+            let cur = f.dir.join(TRAINING);
+            store::repair(&cur)?;
+            let mut mine: HashMap<String, Vec<Epoch>> = HashMap::new();
+            for (k, e) in store::read_curves(&cur)? {
+                mine.entry(k).or_default().push(e);
+            }
+            pool.curves.extend(mine);
             pool.dirs.push(f.dir.clone());
         }
         if !dups.is_empty() {
@@ -210,6 +220,15 @@ pub fn merge(h: &Harness, found: &[Found]) -> Result<Merged> {
         tim.push_str(&format!("{},{},{},{}\n", t.key, t.run_s, t.fit_s, t.samples));
     }
     crate::atomic_file::write(&h.out().join(TIMINGS), tim.as_bytes())?;
+    let curves: Vec<(&str, &[Epoch])> = rows.iter().filter_map(|r| pool.curves.get(&r.key).map(|c| (r.key.as_str(), c.as_slice()))).collect();
+    if !curves.is_empty() {
+        let mut text = format!("{}\n", store::CURVES_HEADER);
+        for l in store::curve_lines(&curves) {
+            text.push_str(&l);
+            text.push('\n');
+        }
+        crate::atomic_file::write(&h.out().join(TRAINING), text.as_bytes())?;
+    }
     let traces = copy_traces(found, &h.out().join("traces"))?;
     Ok(Merged { rows: rows.len(), shards: found.len(), traces, pipeline: p.tag() })
 }

@@ -365,11 +365,18 @@ pub const TRAINING: &str = "training.csv";
 /// Append the training curves of trials (`key`, one row per epoch), like the timings outside
 /// the determinism contract of `results.csv` (the curve is reproducible on one machine only).
 pub fn append_curves(path: &Path, curves: &[(&str, &[Epoch])]) -> Result<()> {
-    let lines: Vec<String> = curves
+    append_lines(path, CURVES_HEADER, &curve_lines(curves))
+}
+
+/// Header of [`TRAINING`].
+pub const CURVES_HEADER: &str = "key,epoch,train_mse,val_mse,lr";
+
+/// The lines of [`TRAINING`] for `curves` (no header).
+pub fn curve_lines(curves: &[(&str, &[Epoch])]) -> Vec<String> {
+    curves
         .iter()
         .flat_map(|(key, c)| c.iter().map(move |e| format!("{key},{},{:e},{:e},{:e}", e.epoch, e.train_mse, e.val_mse, e.lr)))
-        .collect();
-    append_lines(path, "key,epoch,train_mse,val_mse,lr", &lines)
+        .collect()
 }
 
 /// Read training curves (missing file = none): (key, epoch) in file order.
