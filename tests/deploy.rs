@@ -58,6 +58,13 @@ fn estimate_reproduces_the_run_predictions_bit_for_bit_for_every_model() {
         for s in &sets {
             args.extend(["--set", s]);
         }
+        if reservoir::build(spec.name, &reservoir::params::parse_sets(&sets).unwrap(), 3).unwrap().trains() {
+            // the estimator file stores readouts over a rebuilt reservoir: refused, with the reason
+            let o = resbench(&args);
+            let e = String::from_utf8_lossy(&o.stderr).into_owned();
+            assert!(!o.status.success() && e.contains("trains its own weights"), "{}: {e}", spec.name);
+            continue;
+        }
         ok(&resbench(&args));
         let text = ok(&resbench(&["estimate", "--estimator", &file, "--input", &fx]));
 

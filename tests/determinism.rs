@@ -36,7 +36,8 @@ fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     m
 }
 
-/// Drop measured times: the last column of efficiency.csv and of REPORT.md's efficiency table.
+/// Drop measured times: the last two columns of efficiency.csv and of REPORT.md's efficiency
+/// table (time per sample, training time per trial).
 fn without_times(p: &Path, bytes: Vec<u8>) -> Vec<u8> {
     let name = p.file_name().unwrap().to_string_lossy();
     if name != "efficiency.csv" && name != "REPORT.md" {
@@ -50,8 +51,10 @@ fn without_times(p: &Path, bytes: Vec<u8>) -> Vec<u8> {
             in_eff = line.contains("Efficiency");
         }
         let sep = if name == "efficiency.csv" { ',' } else { '|' };
-        let kept = if in_eff { line.trim_end_matches(sep).rsplit_once(sep).map_or(line, |(a, _)| a) } else { line };
-        out.push_str(kept);
+        // the last two columns: time per sample and training time per trial
+        let drop = |l: &'_ str| -> String { l.trim_end_matches(sep).rsplit_once(sep).map_or(l, |(a, _)| a).to_string() };
+        let kept = if in_eff { drop(&drop(line)) } else { line.to_string() };
+        out.push_str(&kept);
         out.push('\n');
     }
     out.into_bytes()
