@@ -59,6 +59,7 @@ fn stepping_gives_the_batch_states_for_variants() {
         ("tdl", &["lags=0"]),
         ("nvar", &["delay=4", "strides=3", "order=3", "constant=true"]),
         ("nvar", &["delay=1", "order=1"]),
+        #[cfg(feature = "gru")]
         ("gru", &["hidden=37"]),
         ("lsm", &["gap=\"hold\"", "state=\"last_spike\""]),
         ("lsm", &["readout_inh=true", "noise_rate_hz=200"]),

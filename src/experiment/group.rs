@@ -19,11 +19,10 @@
 //!    run's, so `results.csv` is the same whatever the grouping (`tests/batch.rs`,
 //!    `tests/determinism.rs`).
 //!
-//! 4. **One training per distinct training rows.** A model that trains its own weights (the
-//!    GRU, `Reservoir::trains`) is trained once per run identity, and runs of one model
-//!    identity whose training rows have the same encoded inputs bit for bit (a seed's test-time
-//!    faults) share that training; each then runs its own inputs through the trained model (no
-//!    shared prefix: the trained model is a different object per training).
+//! 4. **Models that train their own weights** (the GRU, `Reservoir::trains`) are trained once
+//!    per distinct run, before the pass runs them (never through a shared prefix: each run has
+//!    its trained model). The GRU remembers its trainings (`reservoir::gru::memo`), so a seed's
+//!    fault runs and transfers, whose training rows are the clean run's, cost one training.
 //!
 //! Groups run in parallel (rayon); the results come back in chunk order, so the runner appends
 //! rows in plan order as before. A group's measured run time is shared evenly by its trials
@@ -32,7 +31,7 @@
 use std::sync::OnceLock;
 use std::time::Instant;
 
-use ndarray::{s, Array2};
+use ndarray::Array2;
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
@@ -137,60 +136,26 @@ pub fn execute_chunk(chunk: &[&Trial], kinds: &Kinds, terrains: &[Terrain], done
     results.into_iter().map(|r| r.expect("every trial of the chunk is in one pass")).collect()
 }
 
-/// One training of a pass: the trained model, its measured seconds and the trials that use it.
-struct Training {
-    trained: Trained,
-    secs: f64,
-    trials: usize,
-}
-
 /// A pass's prepared runs: the trials sharing the run, the model, the spec and the inputs.
 type Ready<'a, 'b> = Vec<(&'a [usize], (Box<dyn Reservoir>, TrialSpec<'b>, Array2<f64>))>;
 
-/// The trainings of a pass's models that train their own weights (`Reservoir::trains`): one per
-/// distinct (model identity, training rows' encoded inputs bit for bit), so that a seed's
-/// test-time fault runs, whose training rows are the clean run's, share one training. Returns
-/// the trainings, for each run the training it uses
-/// (`None`: a fixed reservoir), and the runs whose training failed (redone alone, so that each
-/// trial reports its error).
-fn train_pass(chunk: &[&Trial], ready: &Ready) -> (Vec<Training>, Vec<Option<usize>>, Vec<usize>) {
-    let mut trainings: Vec<Training> = vec![];
-    let mut uses: Vec<Option<usize>> = vec![];
+/// Train the pass's models that train their own weights (`Reservoir::trains`): for each run its
+/// trained model and the seconds it took (`None` for a fixed reservoir), and the runs whose
+/// training failed (redone alone, so that each trial reports its error).
+fn train_pass(ready: &Ready) -> (Vec<Option<(Trained, f64)>>, Vec<usize>) {
+    let mut trained = vec![];
     let mut failed = vec![];
-    for (j, (members, (model, spec, x))) in ready.iter().enumerate() {
-        if !model.trains() {
-            uses.push(None);
-            continue;
-        }
-        let rows = x.slice(s![spec.split.train.clone(), ..]);
-        let id = model_identity(chunk[members[0]]);
-        let same = (0..j).find_map(|i| {
-            let k = uses[i]?;
-            let (m2, (_, s2, x2)) = &ready[i];
-            let rows2 = x2.slice(s![s2.split.train.clone(), ..]);
-            (model_identity(chunk[m2[0]]) == id && rows2.dim() == rows.dim() && rows2.iter().zip(rows.iter()).all(|(a, b)| a.to_bits() == b.to_bits())).then_some(k)
-        });
-        match same {
-            Some(k) => {
-                trainings[k].trials += members.len();
-                uses.push(Some(k));
-            }
-            None => {
-                let t0 = Instant::now();
-                match train_model(model.as_ref(), spec, x.view()) {
-                    Ok(Some(t)) => {
-                        trainings.push(Training { trained: t, secs: t0.elapsed().as_secs_f64(), trials: members.len() });
-                        uses.push(Some(trainings.len() - 1));
-                    }
-                    Ok(None) | Err(_) => {
-                        failed.push(j);
-                        uses.push(None);
-                    }
-                }
+    for (j, (_, (model, spec, x))) in ready.iter().enumerate() {
+        let t0 = Instant::now();
+        match train_model(model.as_ref(), spec, x.view()) {
+            Ok(t) => trained.push(t.map(|t| (t, t0.elapsed().as_secs_f64()))),
+            Err(_) => {
+                failed.push(j);
+                trained.push(None);
             }
         }
     }
-    (trainings, uses, failed)
+    (trained, failed)
 }
 
 /// One pass: `runs[j]` lists the chunk positions of the trials sharing run j. A run whose
@@ -216,17 +181,17 @@ fn execute_pass(chunk: &[&Trial], runs: &[&[usize]], kinds: &Kinds, terrains: &[
             Err(_) => out.extend(alone(members)),
         }
     }
-    // models that train their own weights: one training per distinct training rows
-    let (trainings, uses, failed) = train_pass(chunk, &ready);
+    // models that train their own weights: trained per run, then run like any reservoir
+    let (mut trained, failed) = train_pass(&ready);
     for &j in failed.iter().rev() {
+        trained.remove(j);
         out.extend(alone(ready.remove(j).0));
     }
-    let uses: Vec<Option<usize>> = uses.into_iter().enumerate().filter(|(j, _)| !failed.contains(j)).map(|(_, u)| u).collect();
     // the model each run runs: its trained model, or the built one
-    let models: Vec<&dyn Reservoir> = ready.iter().zip(&uses).map(|((_, (m, _, _)), u)| u.map_or(m.as_ref(), |k| trainings[k].trained.model.as_ref())).collect();
+    let models: Vec<&dyn Reservoir> = ready.iter().zip(&trained).map(|((_, (m, _, _)), t)| t.as_ref().map_or(m.as_ref(), |(t, _)| t.model.as_ref())).collect();
     let group: Vec<_> = ready.iter().zip(&models).map(|((_, (_, _, x)), m)| (*m, x.view())).collect();
     let shared = ready.len() > 1
-        && uses.iter().all(|u| u.is_none())
+        && trained.iter().all(|t| t.is_none())
         && ready.windows(2).all(|w| model_identity(chunk[w[0].0[0]]) == model_identity(chunk[w[1].0[0]]));
     let ran = if shared {
         let inputs: Vec<_> = group.iter().map(|(_, x)| *x).collect();
@@ -235,7 +200,7 @@ fn execute_pass(chunk: &[&Trial], runs: &[&[usize]], kinds: &Kinds, terrains: &[
         run_all(&group)
     };
     let trials: usize = ready.iter().map(|(members, _)| members.len()).sum();
-    let train_total: f64 = trainings.iter().map(|t| t.secs).sum();
+    let train_total: f64 = trained.iter().flatten().map(|(_, secs)| secs).sum();
     let run_s = (start.elapsed().as_secs_f64() - train_total).max(0.0) / trials.max(1) as f64;
     for (j, ((members, (_, spec, _)), run)) in ready.iter().zip(ran).enumerate() {
         let Ok(run) = run else {
@@ -243,16 +208,16 @@ fn execute_pass(chunk: &[&Trial], runs: &[&[usize]], kinds: &Kinds, terrains: &[
             continue;
         };
         let m = models[j];
-        // a shared training's time, evenly over the trials that used it
-        let train_s = uses[j].map_or(0.0, |k| trainings[k].secs / trainings[k].trials.max(1) as f64);
+        // the training's time, evenly over the run's trials
+        let train_s = trained[j].as_ref().map_or(0.0, |(_, secs)| secs / members.len().max(1) as f64);
         for &i in members.iter() {
             let t = chunk[i];
             // same dataset, split and faults as the run's first trial: only the ridge differs
             let spec = TrialSpec { ridge: Ridge { ridge: t.model.ridge }, ..spec.clone() };
             let r = finish_trial(m, &spec, run.clone(), run_s, train_s)
                 .map(|mut o| {
-                    if let Some(k) = uses[j] {
-                        o.curve = trainings[k].trained.curve.clone();
+                    if let Some((t, _)) = &trained[j] {
+                        o.curve = t.curve.clone();
                     }
                     o
                 })
