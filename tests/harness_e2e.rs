@@ -160,6 +160,8 @@ fn quick_reproduction_end_to_end() {
         assert!((1..=5).contains(&c.len()) && c.iter().enumerate().all(|(i, e)| e.epoch == i + 1 && e.train_mse.is_finite() && e.val_mse.is_finite()), "{key}: {c:?}");
     }
 
+    assert!(a.join("fig_training.svg").exists() && md.contains("](fig_training.svg)"), "the training curve is drawn and linked");
+
     // trace of the window figure marks exactly the configured test samples 20..80 faulty
     let tr = resbench::results::Trace::read(&a.join("traces/lsm_small_flat_window_FR_20_80.csv")).unwrap();
     let test = tr.indices(resbench::results::Part::Test);
