@@ -55,7 +55,7 @@ pub fn write_all_with(out: &Path, kinds: &Kinds) -> Result<PathBuf> {
     let mut md = report_md::render(&ctx, &t1, &t2, &g, &eff);
     md.push_str(&table3::markdown(&ctx, &t3));
     md.push_str(&frontier::markdown(&ctx, &fr));
-    if let Some((model, terrain, seed, epochs, best)) = training {
+    if let Some(figures::fig_training::Shown { model, terrain, seed, epochs, best }) = training {
         md.push_str(&format!(
             "## Training curve (`{}`)\n\n![training curve]({})\n\n`{model}` on `{terrain}`, seed {seed}: {epochs} epochs, the weights of epoch {best} (lowest held-out MSE) kept. \
              Every trial's curve (train and held-out MSE and learning rate per epoch) is in `training.csv`; the held-out rows are the tail of the trial's training rows, never its validation or test rows.\n\n",

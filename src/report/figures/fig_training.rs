@@ -11,9 +11,20 @@ use crate::results::TRAINING;
 /// File name of the figure.
 pub const FILE: &str = "fig_training.svg";
 
-/// Draw [`FILE`] into `ctx.out`; the (model, terrain, seed, epochs, kept epoch) it shows, or
-/// `None` (and no file) when the run has no training curves.
-pub fn draw(ctx: &Ctx) -> Result<Option<(String, String, u64, usize, usize)>> {
+/// The trial a training-curve figure shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shown {
+    pub model: String,
+    pub terrain: String,
+    pub seed: u64,
+    pub epochs: usize,
+    /// The epoch whose weights were kept (lowest held-out MSE).
+    pub best: usize,
+}
+
+/// Draw [`FILE`] into `ctx.out`; the trial it shows, or `None` (and no file) when the run has no
+/// training curves.
+pub fn draw(ctx: &Ctx) -> Result<Option<Shown>> {
     let curves = read_curves(&ctx.out.join(TRAINING))?;
     if curves.is_empty() {
         return Ok(None);
@@ -34,5 +45,5 @@ pub fn draw(ctx: &Ctx) -> Result<Option<(String, String, u64, usize, usize)>> {
     ];
     let caption = format!("Training curve: {} on {}, seed {} (weights of epoch {best} kept)", row.model, row.terrain, row.seed);
     svg(&ctx.out.join(FILE), (1000, 500), |root| line_panel(root, &caption, "epoch", "MSE of the training head (scaled GRF²)", &series, None))?;
-    Ok(Some((row.model.clone(), row.terrain.clone(), row.seed, epochs.len(), best)))
+    Ok(Some(Shown { model: row.model.clone(), terrain: row.terrain.clone(), seed: row.seed, epochs: epochs.len(), best }))
 }
