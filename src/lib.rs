@@ -33,8 +33,10 @@
 //! ```
 
 pub mod atomic_file;
+pub mod bag;
 pub mod config;
 pub mod cpu_time;
+pub mod csv_io;
 pub mod data;
 pub mod deploy;
 pub mod diagnostics;
