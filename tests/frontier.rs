@@ -60,9 +60,10 @@ fn same_seed_same_trajectory_report_from_store_and_search_beats_paper_lsm() {
     for f in ["results.csv", "frontier.csv", "frontier_search.csv", "fig_frontier.svg"] {
         assert_eq!(read(&a.join(f)), read(&b.join(f)), "{f} differs between 1 and 2 threads");
     }
-    // Every model × budget has a winner with test_seeds seeds, plus paper and baseline.
+    // Every model × budget has a winner with test_seeds seeds, plus paper and baseline, plus the
+    // sized GRU at both budgets.
     let fr = read(&a.join("frontier.csv"));
-    assert_eq!(fr.lines().count(), 1 + 2 * 2 + 2, "{fr}");
+    assert_eq!(fr.lines().count(), 1 + 2 * 2 + 2 + 2, "{fr}");
     assert!(fr.lines().any(|l| l.starts_with("flat,paper,lsm_paper,lsm,18,")), "{fr}");
     let md = read(&a.join("REPORT.md"));
     assert!(md.contains("accuracy–efficiency frontier") && md.contains("no_such_hard.csv") && md.contains("file not found: skipped"), "{md}");

@@ -151,7 +151,7 @@ fn quick_reproduction_end_to_end() {
     // every trial of the trained model wrote its training curve (at most its 5 epochs, finite),
     // and no fixed reservoir did
     let curves = resbench::results::store::read_curves(&a.join(resbench::results::TRAINING)).unwrap();
-    let gru_keys: std::collections::BTreeSet<&str> = rows.iter().filter(|r| r.model == "gru").map(|r| r.key.as_str()).collect();
+    let gru_keys: std::collections::BTreeSet<&str> = rows.iter().filter(|r| r.kind == "gru").map(|r| r.key.as_str()).collect();
     let curve_keys: std::collections::BTreeSet<&str> = curves.iter().map(|(k, _)| k.as_str()).collect();
     assert!(!gru_keys.is_empty());
     assert_eq!(curve_keys, gru_keys, "training.csv has a curve for exactly the trained model's trials");
@@ -167,6 +167,58 @@ fn quick_reproduction_end_to_end() {
     let test = tr.indices(resbench::results::Part::Test);
     let faulty: Vec<usize> = test.iter().copied().filter(|&i| tr.faulty[i]).collect();
     assert_eq!(faulty, (test[0] + 20..test[0] + 80).collect::<Vec<_>>());
+
+    // the GRU runs on the frontier at both budgets unsearched (`sized`), its ridge chosen
+    let (h, fr) = csv(&a.join("frontier.csv"));
+    let c = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let sized: Vec<(&str, &str)> = fr.iter().filter(|r| r[c("role")] == "sized").map(|r| (r[c("model")].as_str(), r[c("budget")].as_str())).collect();
+    assert_eq!(sized, [("gru", "8"), ("gru", "18")], "one sized point per budget");
+    for r in fr.iter().filter(|r| r[c("role")] == "sized") {
+        assert!(r[c("params")].contains(&format!("hidden={}", r[c("budget")])), "the budget is the GRU's size: {}", r[c("params")]);
+    }
+    assert!(md.contains("`gru` (run at every budget, not searched)"), "REPORT.md says the GRU is not searched");
+
+    // the report answers first: findings, rankings (Welch + Holm) and the heatmap before Table I
+    let at = |s: &str| md.find(s).unwrap_or_else(|| panic!("REPORT.md lacks {s}"));
+    assert!(at("## Answers") < at("## Rankings") && at("## Rankings") < at("## Heatmap") && at("## Heatmap") < at("## Table I"));
+    let answers = &md[at("## Answers")..at("## Rankings")];
+    assert!((1..=8).contains(&answers.lines().filter(|l| l.starts_with("- ")).count()), "{answers}");
+    assert!(md.contains("](fig_heatmap.svg)") && a.join("fig_heatmap.svg").exists());
+    let (h, cmp) = csv(&a.join("comparisons.csv"));
+    assert_eq!(h.join(","), "group,dataset,model_a,model_b,seeds_a,seeds_b,mse_a,mse_b,ratio_b_over_a,t,df,p,p_holm,separated,test");
+    assert_eq!(cmp.len(), 3 * 6 * 5 / 2, "every pair of the 6 models on each of the 3 datasets");
+    let c = |n: &str| h.iter().position(|x| x == n).unwrap();
+    for r in &cmp {
+        let (p, ph): (f64, f64) = (r[c("p")].parse().unwrap(), r[c("p_holm")].parse().unwrap());
+        assert!((0.0..=1.0).contains(&p) && ph >= p - 1e-15 && ph <= 1.0, "Holm never lowers p: {r:?}");
+        // a is the better-ranked model of the pair
+        assert!(r[c("mse_a")].parse::<f64>().unwrap() <= r[c("mse_b")].parse::<f64>().unwrap(), "{r:?}");
+        // two models without random weights give one number each: p is 0 or 1
+        let det = |m: &str| ["identity", "tdl", "nvar"].contains(&m);
+        if det(&r[c("model_a")]) && det(&r[c("model_b")]) {
+            assert!(p == 0.0 || p == 1.0, "{r:?}");
+        }
+    }
+
+    // `reproduce --prune`: with `identity` taken out of the config, exactly its rows go and the
+    // others keep their order (a run of the smaller config from scratch writes that file)
+    let d = fresh("d");
+    std::fs::create_dir_all(&d).unwrap();
+    for f in ["results.csv", "timings.csv", "training.csv"] {
+        std::fs::copy(a.join(f), d.join(f)).unwrap();
+    }
+    let text = quick_text().replace("[[models]]\nname = \"identity\"\nkind = \"identity\"\n", "");
+    assert!(!text.contains("name = \"identity\""), "quick.toml's identity entry changed");
+    let h = Harness::from_text(&text, &root().join("configs/quick.toml"), &d, kinds()).unwrap();
+    let p = resbench::experiment::merge::prune(&h, &resbench::experiment::stages::Pipeline::Reproduce).unwrap();
+    let whole = std::fs::read_to_string(a.join("results.csv")).unwrap();
+    let want: Vec<&str> = whole.lines().filter(|l| !l.starts_with("identity|")).collect();
+    assert!(want.len() < whole.lines().count());
+    assert_eq!((p.kept, p.dropped), (want.len() - 1, whole.lines().count() - want.len()));
+    assert_eq!(std::fs::read_to_string(d.join("results.csv")).unwrap(), format!("{}\n", want.join("\n")));
+    let timings = std::fs::read_to_string(d.join("timings.csv")).unwrap();
+    assert_eq!(timings.lines().count(), want.len(), "one timing per kept row");
+    let _ = std::fs::remove_dir_all(&d);
 
     // a second run skips every trial
     let again = reproduce(&a, 2);

@@ -17,6 +17,10 @@ pub struct DatasetConfig {
     pub name: String,
     /// CSV in the dataset schema.
     pub path: PathBuf,
+    /// Heading the report's rankings put the dataset under (`"the paper's conditions"`);
+    /// default: the dataset's own name.
+    #[serde(default)]
+    pub group: Option<String>,
 }
 
 /// One model: `{ name = "lsm_paper", kind = "lsm", params = { … } }`.

@@ -13,6 +13,7 @@
 //! test_seeds = 10                 # seeds of each winner's test evaluation
 //! paper = { name = "lsm_paper", kind = "lsm", params = { n_exc = 14, n_inh = 4 } }
 //! baseline = { name = "tdl", kind = "tdl", params = { lags = 5 } }
+//! sized = ["gru"]                 # names of [[models]] run at every budget unsearched
 //! [[frontier.datasets]]
 //! name = "flat"
 //! path = "datasets/lilibot_flat.csv"
@@ -59,6 +60,12 @@ pub struct FrontierConfig {
     /// The non-reservoir baseline, marked on the frontier (ridge chosen on validation).
     #[serde(default)]
     pub baseline: Option<ModelConfig>,
+    /// Models run at every budget with their configured parameters, the one size parameter of
+    /// their kind set to the budget (`units`, `hidden`) and only the ridge chosen on validation,
+    /// like the references: names of `[[models]]` (the harness checks that the kind has a size
+    /// parameter). For models too costly to search at equal trials (a trained network).
+    #[serde(default)]
+    pub sized: Vec<String>,
     /// Datasets of the frontier, in report order (missing files are skipped with a note).
     pub datasets: Vec<DatasetConfig>,
 }
@@ -121,6 +128,14 @@ impl FrontierConfig {
         }
         if !(1..=1000).contains(&self.test_seeds) {
             return Err(bad(f, "frontier.test_seeds", self.test_seeds, "an integer in [1, 1000]"));
+        }
+        for (i, m) in self.sized.iter().enumerate() {
+            if !models.iter().any(|mc| mc.name == *m) || self.sized[..i].contains(m) {
+                return Err(bad(f, "frontier.sized", m, "the name of one of the [[models]], once"));
+            }
+            if self.models.contains(m) {
+                return Err(bad(f, "frontier.sized", m, "a model not also in frontier.models (it is searched there)"));
+            }
         }
         for (role, m) in self.references() {
             if m.name.is_empty() || !is_word(&m.name) {

@@ -83,7 +83,7 @@ mod tests {
     use super::*;
 
     fn d(name: &str, path: &str) -> DatasetConfig {
-        DatasetConfig { name: name.into(), path: path.into() }
+        DatasetConfig { name: name.into(), path: path.into(), group: None }
     }
 
     fn l(rung: &str, a: &str, b: &str) -> LadderConfig {

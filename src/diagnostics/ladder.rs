@@ -10,7 +10,12 @@
 //!
 //! and, for models with synapses, the pooled input shares over the same run. Columns:
 //! `model, params, seed, step, rung, mc_lag0, mc_lags_1_5, mc_torque, share_liquid_e,
-//! share_liquid_i, share_encoders, share_noise` (shares empty for models without synapses).
+//! share_liquid_i, share_encoders, share_noise, dataset` (shares empty for models without
+//! synapses; `dataset`: the fingerprint of run 1's numbers, as in the trial keys).
+//!
+//! A row already in the file with the same model, params, seed, rung and dataset fingerprint is
+//! kept as it is instead of recomputed (every row is a pure function of those), so a
+//! reproduction whose models and datasets did not change rewrites the file in milliseconds.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -27,7 +32,18 @@ use crate::results::canonical_params;
 /// File name inside the output directory.
 pub const FILE: &str = "ladder_diagnostics.csv";
 /// Header of [`FILE`].
-pub const HEADER: &str = "model,params,seed,step,rung,mc_lag0,mc_lags_1_5,mc_torque,share_liquid_e,share_liquid_i,share_encoders,share_noise";
+pub const HEADER: &str = "model,params,seed,step,rung,mc_lag0,mc_lags_1_5,mc_torque,share_liquid_e,share_liquid_i,share_encoders,share_noise,dataset";
+
+/// One rung as the diagnostics see it: run 1's torques and split.
+#[derive(Debug, Clone)]
+pub struct Rung<'a> {
+    pub step: usize,
+    pub name: String,
+    pub torques: ArrayView2<'a, f64>,
+    pub split: Split,
+    /// Fingerprint of run 1's numbers (`Terrain::fingerprint`).
+    pub fingerprint: String,
+}
 /// Largest lag of the torque memory.
 pub const MAX_LAG: usize = 10;
 /// Power-iteration steps for the leading component (12 × 12: far more than it needs).
@@ -53,6 +69,11 @@ pub fn leading_component(torques: ArrayView2<f64>, train: std::ops::Range<usize>
     z(torques).dot(&v)
 }
 
+/// The identity of a row: its columns before the numbers, and the dataset fingerprint.
+fn identity(m: &ModelRun, seed: u64, step: usize, rung: &str, fingerprint: &str) -> String {
+    format!("{},{},{seed},{step},{rung}|{fingerprint}", m.name.replace(',', "_"), canonical_params(&m.params))
+}
+
 /// One rung's row of one model.
 pub fn row(m: &ModelRun, seed: u64, step: usize, rung: &str, mc: &[f64], shares: Option<Vec<f64>>) -> String {
     let sum = |r: std::ops::Range<usize>| mc.get(r.start.min(mc.len())..r.end.min(mc.len())).map_or(0.0, |s| s.iter().sum::<f64>());
@@ -70,11 +91,18 @@ pub fn row(m: &ModelRun, seed: u64, step: usize, rung: &str, mc: &[f64], shares:
 
 /// Diagnose every selected model on every rung (`rungs`: (step, name, run 1's torques, its
 /// split)) at `config.figures.seed` and write `<out>/ladder_diagnostics.csv`.
-pub fn write(config: &Config, kinds: &Kinds, selected: &[ModelRun], rungs: &[(usize, String, ArrayView2<f64>, Split)], out: &Path) -> Result<PathBuf> {
+pub fn write(config: &Config, kinds: &Kinds, selected: &[ModelRun], rungs: &[Rung], out: &Path) -> Result<PathBuf> {
     let seed = config.figures.seed;
+    let path = out.join(FILE);
+    let old = super::cache::rows(&path, HEADER, |c| format!("{}|{}", c[..5].join(","), c[c.len() - 1]));
     let mut text = format!("{HEADER}\n");
     for m in selected {
-        for (step, rung, torques, split) in rungs {
+        for Rung { step, name: rung, torques, split, fingerprint } in rungs {
+            if let Some(line) = old.get(&identity(m, seed, *step, rung, fingerprint)) {
+                text.push_str(line);
+                text.push('\n');
+                continue;
+            }
             let model = kinds.build(&m.kind, &m.params, torques.ncols(), seed)?;
             let inputs = model.encoding().fit_on(*torques, split.train.clone()).apply(*torques);
             let run = model.run(inputs.view())?;
@@ -84,10 +112,11 @@ pub fn write(config: &Config, kinds: &Kinds, selected: &[ModelRun], rungs: &[(us
             let mc = memory_capacity(run.states.view(), &u, washout, MAX_LAG).map_err(|e| Error::numerical(&what(), e.to_string()))?;
             let shares = model.input_shares(inputs.view())?.map(|s| s.pooled());
             text.push_str(&row(m, seed, *step, rung, &mc.per_lag, shares));
+            text.push(',');
+            text.push_str(fingerprint);
             text.push('\n');
         }
     }
-    let path = out.join(FILE);
     crate::atomic_file::write(&path, text.as_bytes())?;
     Ok(path)
 }

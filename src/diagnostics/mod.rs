@@ -27,6 +27,8 @@ pub mod memory;
 pub mod rank;
 pub mod suite;
 
+mod cache;
+
 use ndarray::Array2;
 use rand::RngExt;
 

@@ -7,7 +7,8 @@
 //! Columns: `model, params, seed, neurons, state_dim, rank, mc, mc_lag0, mc_lags_1_5,
 //! mc_lags_6_k, kq, gr, streams, stream_len, share_liquid_e, share_liquid_i, share_encoders,
 //! share_noise, mc_by_lag` — shares pooled over the liquid neurons (empty for models without
-//! synapses), `mc_by_lag` the MC_k separated by `;`.
+//! synapses), `mc_by_lag` the MC_k separated by `;`. A row already in the file for the same
+//! model name, params and seed is kept, not recomputed (`super::cache`).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -78,9 +79,18 @@ pub fn row(m: &ModelRun, seed: u64, neurons: usize, state_dim: usize, d: &Diagno
 pub fn write(config: &Config, kinds: &Kinds, selected: &[ModelRun], out: &Path) -> Result<PathBuf> {
     let seed = config.figures.seed;
     let opts = Options::default();
+    let path = out.join(FILE);
+    let old = super::cache::rows(&path, HEADER, |c| c[..3].join(","));
     let mut text = format!("{HEADER}\n");
     for m in models(config, selected) {
         let model = kinds.build(&m.kind, &m.params, crate::data::channels::N_TORQUES, seed)?;
+        // a model that trains its own weights per trial is measured at its initial weights
+        let m = if model.trains() { ModelRun { name: format!("{} (initial weights)", m.name), ..m } } else { m };
+        if let Some(line) = old.get(&format!("{},{},{seed}", m.name.replace(',', "_"), canonical_params(&m.params))) {
+            text.push_str(line);
+            text.push('\n');
+            continue;
+        }
         let d = match diagnose(model.as_ref(), &opts, seed) {
             Ok(d) => d,
             // a decomposition that does not converge leaves the model out of the table, said
@@ -92,12 +102,9 @@ pub fn write(config: &Config, kinds: &Kinds, selected: &[ModelRun], out: &Path) 
             }
             Err(e) => return Err(e),
         };
-        // a model that trains its own weights per trial is measured at its initial weights
-        let m = if model.trains() { ModelRun { name: format!("{} (initial weights)", m.name), ..m } } else { m };
         text.push_str(&row(&m, seed, model.neurons(), model.state_dim(), &d));
         text.push('\n');
     }
-    let path = out.join(FILE);
     crate::atomic_file::write(&path, text.as_bytes())?;
     Ok(path)
 }

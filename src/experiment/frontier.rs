@@ -60,7 +60,7 @@ pub fn search_trials(
         }
     }
     if only.is_none() && rung.is_none_or(|r| r == 0) {
-        for r in references(config, rows) {
+        for r in references(config, kinds, rows)? {
             let Some(ti) = ti_of(&r.dataset) else { continue };
             for c in &r.pending {
                 for seed in 1..=config.protocol.selection_seeds {
@@ -92,7 +92,7 @@ pub fn test_trials(config: &Config, kinds: &Kinds, terrains: &[Terrain], rows: &
         }
     }
     if only.is_none() {
-        for r in references(config, rows) {
+        for r in references(config, kinds, rows)? {
             if let (Some(ti), Some((m, _))) = (ti_of(&r.dataset), &r.chosen) {
                 finals.push((m.clone(), ti));
             }

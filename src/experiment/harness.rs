@@ -101,6 +101,15 @@ impl Harness {
                     )));
                 }
             }
+            for m in &fr.sized {
+                let mc = config.model(m).expect("sized frontier models are validated");
+                if kinds.search_space(&mc.kind).and_then(|s| s.size).is_none() {
+                    return Err(cerr(format!(
+                        "key `frontier.sized` = {m}: expected a model whose kind has one size parameter equal to the budget (ESN `units`, GRU `hidden`), not `{}`",
+                        mc.kind
+                    )));
+                }
+            }
         }
         let mut terrains = vec![];
         for d in &config.datasets {
@@ -177,12 +186,18 @@ impl Harness {
     }
 
     /// Table IV's rungs for the diagnostics: (ladder step, rung name, run 1's torques, its split).
-    pub fn ladder_runs(&self) -> Vec<(usize, String, ndarray::ArrayView2<'_, f64>, Split)> {
+    pub fn ladder_runs(&self) -> Vec<crate::diagnostics::ladder::Rung<'_>> {
         self.config
             .ladder_names()
             .into_iter()
             .enumerate()
-            .map(|(i, n)| (crate::sim::ladder::index(&n.rung).unwrap_or(usize::MAX), n.rung, self.ladder[2 * i].data.torques.view(), self.ladder_splits[2 * i].clone()))
+            .map(|(i, n)| crate::diagnostics::ladder::Rung {
+                step: crate::sim::ladder::index(&n.rung).unwrap_or(usize::MAX),
+                name: n.rung,
+                torques: self.ladder[2 * i].data.torques.view(),
+                split: self.ladder_splits[2 * i].clone(),
+                fingerprint: self.ladder[2 * i].fingerprint.clone(),
+            })
             .collect()
     }
 

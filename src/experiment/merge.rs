@@ -37,15 +37,20 @@ impl Pool {
     /// Read the rows and timings of `found` (a torn last line of a killed shard is dropped; its
     /// trial counts as missing). A key in two folders is an error naming both.
     pub fn read(found: &[Found]) -> Result<Pool> {
+        Pool::read_dirs(&found.iter().map(|f| f.dir.clone()).collect::<Vec<_>>())
+    }
+
+    /// As [`Pool::read`], from result folders (shard folders or a whole run's `--out`).
+    pub fn read_dirs(dirs: &[PathBuf]) -> Result<Pool> {
         let mut pool = Pool::default();
         let mut dups = vec![];
-        for (i, f) in found.iter().enumerate() {
-            let (res, tim) = (f.dir.join(RESULTS), f.dir.join(TIMINGS));
+        for (i, dir) in dirs.iter().enumerate() {
+            let (res, tim) = (dir.join(RESULTS), dir.join(TIMINGS));
             store::repair(&res)?;
             store::repair(&tim)?;
             for r in store::read(&res)? {
                 match pool.rows.get(&r.key) {
-                    Some((_, j)) => dups.push(format!("{}\n    in {} and {}", r.key, found[*j].dir.display(), f.dir.display())),
+                    Some((_, j)) => dups.push(format!("{}\n    in {} and {}", r.key, dirs[*j].display(), dir.display())),
                     None => {
                         pool.rows.insert(r.key.clone(), (r, i));
                     }
@@ -54,18 +59,18 @@ impl Pool {
             for t in store::read_timings(&tim)? {
                 pool.timings.insert(t.key.clone(), t);
             }
-            let cur = f.dir.join(TRAINING);
+            let cur = dir.join(TRAINING);
             store::repair(&cur)?;
             let mut mine: HashMap<String, Vec<Epoch>> = HashMap::new();
             for (k, e) in store::read_curves(&cur)? {
                 mine.entry(k).or_default().push(e);
             }
             pool.curves.extend(mine);
-            pool.dirs.push(f.dir.clone());
+            pool.dirs.push(dir.clone());
         }
         if !dups.is_empty() {
             return Err(Error::data(
-                found[0].dir.parent().unwrap_or(&found[0].dir),
+                dirs[0].parent().unwrap_or(&dirs[0]),
                 format!("{} trials are in two shard folders (shards of two runs with different N?); keep one set:\n  {}", dups.len(), listed(&dups)),
             ));
         }
@@ -150,6 +155,46 @@ pub fn replay(h: &Harness, p: &Pipeline, stages: &[Stage], pool: &Pool, found: &
     Ok(out)
 }
 
+/// What [`prune`] kept and dropped.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Pruned {
+    pub kept: usize,
+    pub dropped: usize,
+}
+
+/// Keep only the rows of `<out>/results.csv` that a stage of `p` plans for this config, with
+/// their timings and training curves, in the order a one-machine run writes them; drop the rest
+/// (trials of models, datasets or searches removed from the config). Every planned trial must be
+/// in the file (run the pipeline first). Rows are pure functions of their trial, so the file is
+/// then the one a run from scratch writes. Traces are left alone.
+pub fn prune(h: &Harness, p: &Pipeline) -> Result<Pruned> {
+    let results = h.out().join(RESULTS);
+    let pool = Pool::read_dirs(&[h.out().to_path_buf()])?;
+    let rows = replay(h, p, &p.stages(h), &pool, &[]).map_err(|e| Error::data(&results, format!("cannot prune before every planned trial is in the file: {e}")))?;
+    let dropped = pool.len() - rows.len();
+    if dropped > 0 {
+        write_run(h.out(), &rows, &pool)?;
+    }
+    Ok(Pruned { kept: rows.len(), dropped })
+}
+
+/// Write `rows` (in order) with their timings and training curves from `pool` into `out`.
+fn write_run(out: &Path, rows: &[ResultRow], pool: &Pool) -> Result<()> {
+    let results = out.join(RESULTS);
+    crate::atomic_file::write(&results, &store::file_bytes(&results, rows)?)?;
+    let timings = out.join(TIMINGS);
+    let tim: Vec<&Timing> = rows.iter().filter_map(|r| pool.timings.get(&r.key)).collect();
+    crate::atomic_file::write(&timings, &store::timings_bytes(&timings, &tim)?)?;
+    let curves: Vec<(&str, &[Epoch])> = rows.iter().filter_map(|r| pool.curves.get(&r.key).map(|c| (r.key.as_str(), c.as_slice()))).collect();
+    let training = out.join(TRAINING);
+    if !curves.is_empty() {
+        crate::atomic_file::write(&training, &store::curves_bytes(&training, &curves)?)?;
+    } else if training.exists() {
+        std::fs::remove_file(&training).map_err(|e| Error::io(&training, e))?;
+    }
+    Ok(())
+}
+
 /// What a merge wrote.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Merged {
@@ -208,19 +253,7 @@ pub fn merge(h: &Harness, found: &[Found]) -> Result<Merged> {
             return Err(Error::data(&results, format!("row `{}` is not the shards' row for that trial; move the file away to merge", r.key)));
         }
     }
-    crate::atomic_file::write(&results, &store::file_bytes(&results, &rows)?)?;
-    let timings = h.out().join(TIMINGS);
-    let tim: Vec<&Timing> = rows.iter().filter_map(|r| pool.timings.get(&r.key)).collect();
-    crate::atomic_file::write(&timings, &store::timings_bytes(&timings, &tim)?)?;
-    let curves: Vec<(&str, &[Epoch])> = rows.iter().filter_map(|r| pool.curves.get(&r.key).map(|c| (r.key.as_str(), c.as_slice()))).collect();
-    if !curves.is_empty() {
-        let mut text = format!("{}\n", store::CURVES_HEADER);
-        for l in store::curve_lines(&curves) {
-            text.push_str(&l);
-            text.push('\n');
-        }
-        crate::atomic_file::write(&h.out().join(TRAINING), text.as_bytes())?;
-    }
+    write_run(h.out(), &rows, &pool)?;
     let traces = copy_traces(found, &h.out().join("traces"))?;
     Ok(Merged { rows: rows.len(), shards: found.len(), traces, pipeline: p.tag() })
 }

@@ -22,6 +22,8 @@ pub struct Traits {
     pub baseline: bool,
     /// Neurons a budget counts.
     pub liquid_neurons: usize,
+    /// It trains its own weights (`Reservoir::trains`).
+    pub trains: bool,
 }
 
 /// The report's inputs.
@@ -50,7 +52,7 @@ impl Ctx {
     /// schema's torque channels); `None` if its kind is unknown here or it does not build.
     pub fn traits(&self, m: &ModelRun) -> Option<Traits> {
         let model = self.kinds.build(&m.kind, &m.params, N_TORQUES, 1).ok()?;
-        Some(Traits { spiking: model.spiking(), baseline: model.is_baseline(), liquid_neurons: model.liquid_neurons() })
+        Some(Traits { spiking: model.spiking(), baseline: model.is_baseline(), liquid_neurons: model.liquid_neurons(), trains: model.trains() })
     }
 
     /// The selected configuration of a model.

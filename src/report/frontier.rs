@@ -9,7 +9,8 @@
 //! fixed_params, ops_per_sample, energy_per_estimate_nj, val_mse, test_seeds, test_mse_mean, test_mse_sd, test_r_mean, test_r_sd
 //! ```
 //!
-//! `role` is `search` (the winner of a model's search at a budget), `paper` or `baseline`;
+//! `role` is `search` (the winner of a model's search at a budget), `paper`, `baseline` or
+//! `sized` (a `[frontier] sized` model at a budget, only its ridge chosen);
 //! `val_mse` is the winner's last-rung score (references: at the chosen ridge); test metrics are
 //! the four-leg means, mean ± population std over seeds 1..=test_seeds.
 //!
@@ -99,7 +100,7 @@ pub fn compute(ctx: &Ctx) -> Result<Frontier> {
     let Some(fr) = &ctx.config.frontier else { return Ok(Frontier::default()) };
     let idx = RowIndex::new(&ctx.rows);
     let searches = search::trajectories(&ctx.config, &ctx.kinds, &ctx.rows)?;
-    let references = search::references(&ctx.config, &ctx.rows);
+    let references = search::references(&ctx.config, &ctx.kinds, &ctx.rows)?;
     let mut points = vec![];
     let mut notes = vec![];
     for d in &fr.datasets {
@@ -111,7 +112,7 @@ pub fn compute(ctx: &Ctx) -> Result<Frontier> {
         }
         for r in references.iter().filter(|r| r.dataset == d.name) {
             if let Some((m, v)) = &r.chosen {
-                points.extend(point(ctx, &idx, m, &d.name, r.role, &m.name, None, *v, fr.test_seeds));
+                points.extend(point(ctx, &idx, m, &d.name, r.role, &r.model, r.budget, *v, fr.test_seeds));
             }
         }
         if points.len() == before {
@@ -207,9 +208,20 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
         s,
         "Random search with successive halving per model and neuron budget ({} candidates per model, budget and dataset; {} rung(s), keep 1/{} per rung, seeds 1, {}, …; seed {}), \
          selection on the validation tail only, then the winner on test over {} seeds (mean ± std of the four-leg mean MSE, R in brackets). \
-         {}. The paper's {paper_kind} and the baseline keep their configured parameters; only their ridge is chosen on validation. \
+         {}. {fixed} keep their configured parameters; only their ridge is chosen on validation. \
          Every scored candidate: `frontier_search.csv`.\n",
-        fr.trials, fr.rungs, fr.eta, fr.rung_seeds(1), fr.seed, fr.test_seeds, budget_rules.join("; ")
+        fr.trials,
+        fr.rungs,
+        fr.eta,
+        fr.rung_seeds(1),
+        fr.seed,
+        fr.test_seeds,
+        budget_rules.join("; "),
+        fixed = if fr.sized.is_empty() {
+            format!("The paper's {paper_kind} and the baseline")
+        } else {
+            format!("The paper's {paper_kind}, the baseline and {} (run at every budget, not searched)", fr.sized.iter().map(|m| format!("`{m}`")).collect::<Vec<_>>().join(", "))
+        }
     );
     let _ = writeln!(s, "{}", super::convergence::markdown(&f.searches));
     for n in &f.notes {
@@ -229,17 +241,24 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
         for k in &kinds {
             let _ = write!(s, " {k} (best) test MSE |");
         }
+        for m in &fr.sized {
+            let _ = write!(s, " `{m}` (not searched) test MSE |");
+        }
         let _ = writeln!(s, " {} test MSE |", base.map(|b| b.model.as_str()).unwrap_or("baseline"));
-        let _ = writeln!(s, "|---|{}---|", "---|".repeat(kinds.len()));
+        let _ = writeln!(s, "|---|{}---|", "---|".repeat(kinds.len() + fr.sized.len()));
         for &b in &fr.budgets {
             let _ = write!(s, "| {b} |");
             for k in &kinds {
                 let _ = write!(s, " {} |", cell(find(f, &d.name, Role::Search, k, Some(b))));
             }
+            for m in &fr.sized {
+                let p = f.points.iter().find(|p| p.dataset == d.name && p.role == Role::Sized && p.model == *m && p.budget == b);
+                let _ = write!(s, " {} |", cell(p));
+            }
             let _ = writeln!(s, " {} |", cell(base));
         }
         if let Some(p) = paper {
-            let _ = writeln!(s, "| paper {} ({} liquid neurons) | {} |{}", shout(&p.kind), p.budget, cell(Some(p)), " |".repeat(kinds.len()));
+            let _ = writeln!(s, "| paper {} ({} liquid neurons) | {} |{}", shout(&p.kind), p.budget, cell(Some(p)), " |".repeat(kinds.len() + fr.sized.len()));
         }
         let _ = writeln!(s, "\nBest spiking configuration per budget (`{}`):\n", d.name);
         let _ = writeln!(s, "| budget | val MSE | test MSE | trainable | ops / sample | energy / estimate (nJ) | ridge | params |\n|---|---|---|---|---|---|---|---|");
@@ -268,6 +287,9 @@ fn verdict(f: &Frontier, dataset: &str, budgets: &[usize], paper: Option<&Point>
         let mut parts = vec![];
         for e in f.points.iter().filter(|p| p.dataset == dataset && p.role == Role::Search && !p.spiking && p.budget == b) {
             parts.push(format!("{:.1}× the {}'s MSE", l.test_mse.0 / e.test_mse.0, shout(&e.kind)));
+        }
+        for e in f.points.iter().filter(|p| p.dataset == dataset && p.role == Role::Sized && p.budget == b) {
+            parts.push(format!("{:.1}× the {}'s (not searched)", l.test_mse.0 / e.test_mse.0, shout(&e.kind)));
         }
         if let Some(t) = base {
             parts.push(format!("{:.2}× `{}`'s", l.test_mse.0 / t.test_mse.0, t.model));

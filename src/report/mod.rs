@@ -11,13 +11,14 @@ pub mod diagnostics;
 pub mod efficiency;
 pub mod energy;
 pub mod figures;
+pub mod findings;
 pub mod frontier;
 pub mod grid;
 pub mod ladder_diagnostics;
 pub mod plot;
+pub mod rankings;
 pub mod report_md;
 pub mod scaling;
-pub mod spiking_summary;
 pub mod stats;
 pub mod table1;
 pub mod table2;
@@ -34,7 +35,7 @@ use crate::results::traces::SPIKES;
 use crate::scenario::Scenario;
 
 /// Table files written by [`write_all`].
-pub const TABLES: [&str; 6] = ["table1.csv", "table2.csv", "table3.csv", "table4.csv", "grid.csv", "efficiency.csv"];
+pub const TABLES: [&str; 7] = ["table1.csv", "table2.csv", "table3.csv", "table4.csv", "grid.csv", "efficiency.csv", "comparisons.csv"];
 
 /// Redraw every table, figure and REPORT.md in `out` from `out/config.toml`, `out/results.csv`,
 /// `out/timings.csv` and `out/traces/`, for the registered model kinds. Returns the path of
@@ -60,7 +61,16 @@ pub fn write_all_with(out: &Path, kinds: &Kinds) -> Result<PathBuf> {
     figures::fig_ladder::draw(&t4, paper, ctx.config.figure_model(), &out.join("fig_ladder.svg"))?;
     let training = figures::fig_training::draw(&ctx)?;
     let fr = frontier::write(&ctx, out)?;
-    let mut md = report_md::render(&ctx, &t1, &t2, &g, &eff);
+    let rankings = rankings::write(&ctx, &out.join("comparisons.csv"))?;
+    let models: Vec<String> = ctx.selected.iter().map(|m| m.name.clone()).collect();
+    figures::fig_heatmap::draw(&rankings, &models, &out.join(figures::fig_heatmap::FILE))?;
+    let mut front = findings::markdown(&ctx, &rankings, &t4, &fr);
+    front.push_str(&rankings::markdown(&rankings));
+    front.push_str(&format!(
+        "## Heatmap\n\n![models × datasets]({})\n\nEvery model's clean test MSE over the best model's on each dataset (log colour scale; framed: the best; italic in a grey frame: not separated from the best).\n\n",
+        figures::fig_heatmap::FILE
+    ));
+    let mut md = report_md::render(&ctx, &front, &t1, &t2, &g, &eff);
     md.push_str(&table3::markdown(&ctx, &t3));
     md.push_str(&table4::markdown(&ctx, &t4)?);
     md.push_str(&frontier::markdown(&ctx, &fr));

@@ -1,5 +1,5 @@
-//! `reports/REPORT.md`: every table beside the paper's values, every figure linked, and a short
-//! paragraph generated from the numbers (does the figure model beat the baselines?).
+//! `reports/REPORT.md`: the answers first (`super::findings`, `super::rankings`, the heatmap),
+//! then every table beside the paper's values and every figure linked.
 
 use std::fmt::Write;
 
@@ -48,7 +48,7 @@ fn find<'a>(t1: &'a [Cell], model: &str, terrain: &str, part: &str, leg: &str) -
 }
 
 /// The whole document.
-pub fn render(ctx: &Ctx, t1: &[Cell], t2: &[FaultCell], grid: &[GridCell], eff: &[Cost]) -> String {
+pub fn render(ctx: &Ctx, front: &str, t1: &[Cell], t2: &[FaultCell], grid: &[GridCell], eff: &[Cost]) -> String {
     let c = &ctx.config;
     let mut s = String::new();
     let p = &c.protocol;
@@ -60,6 +60,7 @@ pub fn render(ctx: &Ctx, t1: &[Cell], t2: &[FaultCell], grid: &[GridCell], eff: 
          Metrics are in units of the per-leg min–max-scaled GRF (training range = [0, 1]); STD = 100·std(|error|).\n",
         ctx.rows.len(), 100.0 * p.train_frac, 100.0 * p.val_frac, p.select_terrain, p.selection_seeds, p.seeds, c.figures.seed
     );
+    s.push_str(front);
     let _ = writeln!(s, "## Selected models\n\n| model | kind | params | GRF readout |\n|---|---|---|---|");
     for m in &ctx.selected {
         let readout = match m.rls {
@@ -128,54 +129,5 @@ pub fn render(ctx: &Ctx, t1: &[Cell], t2: &[FaultCell], grid: &[GridCell], eff: 
         let _ = writeln!(s, "- [{cap}]({f})\n\n  ![{cap}]({f})\n");
     }
 
-    let _ = writeln!(s, "## What the numbers say\n\n{}", summary(ctx, t1));
-    let _ = write!(s, "{}", super::spiking_summary::paragraph(ctx, t1, t2));
     s
-}
-
-/// The honest paragraph: the figure model against every other model on test MSE, per terrain.
-pub fn summary(ctx: &Ctx, t1: &[Cell]) -> String {
-    let fig = ctx.config.figure_model().to_string();
-    let mut out = String::new();
-    let mut wins = 0;
-    let mut comparisons = 0;
-    for t in ctx.terrains() {
-        let Some(me) = find(t1, &fig, &t, "test", "mean") else { continue };
-        let mut parts = vec![];
-        for m in ctx.selected.iter().filter(|m| m.name != fig) {
-            let Some(o) = find(t1, &m.name, &t, "test", "mean") else { continue };
-            comparisons += 1;
-            let diff = me.mse.0 - o.mse.0;
-            // one combined std over seeds, but at least 1 % of the baseline (deterministic
-            // models have no spread, and a 0.1 % difference is no result)
-            let spread = (me.mse.1.powi(2) + o.mse.1.powi(2)).sqrt().max(0.01 * o.mse.0);
-            let verdict = if diff < -spread {
-                wins += 1;
-                "better than"
-            } else if diff > spread {
-                "worse than"
-            } else {
-                "on par with (within one combined std or 1 %)"
-            };
-            parts.push(format!("{verdict} `{}` ({:.4})", m.name, o.mse.0));
-        }
-        let _ = write!(out, "On `{t}`, `{fig}` reaches test MSE {:.4} ± {:.4} (R {:.3}): {}. ", me.mse.0, me.mse.1, me.r.0, if parts.is_empty() { "no other model to compare".into() } else { parts.join(", ") });
-        if let Some((_, v)) = PAPER_TABLE1.iter().find(|(n, _)| *n == t) {
-            let _ = write!(out, "The paper reports {} for its single network. ", v[1]);
-        }
-    }
-    if comparisons > 0 {
-        let _ = write!(out, "\n\nOverall `{fig}` is clearly better (by more than one combined std and 1 %) in {wins} of {comparisons} model×terrain comparisons on clean test data. ");
-    }
-    let baselines: Vec<&str> = ctx
-        .kinds
-        .names()
-        .into_iter()
-        .filter(|k| ctx.selected.iter().any(|m| m.kind == *k && ctx.traits(m).is_some_and(|t| t.baseline)))
-        .collect();
-    if !baselines.is_empty() {
-        let _ = write!(out, "The non-reservoir baselines ({}) show how much of the accuracy needs no reservoir at all; a reservoir that does not beat them adds cost without benefit. ", baselines.join(", "));
-    }
-    let _ = writeln!(out, "These are simulated datasets of this repository, not the paper's Lilibot data; absolute values are not expected to match the paper's.");
-    out
 }

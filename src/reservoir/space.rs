@@ -42,6 +42,9 @@ pub fn draw(r: &mut ChaCha8Rng, lo: f64, hi: f64, log: bool) -> f64 {
 pub struct SearchSpace {
     /// How the budget N maps to the model's size, for the report (`LSM: n_exc + n_inh = budget`).
     pub budget: &'static str,
+    /// The one integer parameter that equals the budget, if there is one (`units`, `hidden`):
+    /// a model of such a kind can run at every budget unsearched (`[frontier] sized`).
+    pub size: Option<&'static str>,
     /// Draw one candidate under budget N into the sampler's params. It must draw a fixed number
     /// of values in a fixed order, so that trajectories are reproducible.
     pub sample: fn(usize, &mut Sampler),

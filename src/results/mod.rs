@@ -78,6 +78,8 @@ pub enum Role {
     Paper,
     /// The non-reservoir baseline (only its ridge chosen).
     Baseline,
+    /// A `[frontier] sized` model at a budget (only its ridge chosen).
+    Sized,
 }
 
 impl Role {
@@ -87,6 +89,7 @@ impl Role {
             Role::Search => "search",
             Role::Paper => "paper",
             Role::Baseline => "baseline",
+            Role::Sized => "sized",
         }
     }
 }

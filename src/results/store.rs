@@ -403,41 +403,37 @@ pub const TRAINING: &str = "training.csv";
 /// Append the training curves of trials (`key`, one row per epoch), like the timings outside
 /// the determinism contract of `results.csv` (the curve is reproducible on one machine only).
 pub fn append_curves(path: &Path, curves: &[(&str, &[Epoch])]) -> Result<()> {
-    append_lines(path, CURVES_HEADER, &curve_lines(curves))
+    append_records(path, &curve_header(), curve_records(curves))
 }
 
-/// Header of [`TRAINING`].
-pub const CURVES_HEADER: &str = "key,epoch,train_mse,val_mse,lr";
+/// A whole training-curves file: the header, then the curves in the given order.
+pub fn curves_bytes(path: &Path, curves: &[(&str, &[Epoch])]) -> Result<Vec<u8>> {
+    csv_text(path, &curve_header(), curve_records(curves), true)
+}
 
-/// The lines of [`TRAINING`] for `curves` (no header).
-pub fn curve_lines(curves: &[(&str, &[Epoch])]) -> Vec<String> {
+fn curve_header() -> Vec<String> {
+    CURVE_COLUMNS.iter().map(|s| s.to_string()).collect()
+}
+
+fn curve_records(curves: &[(&str, &[Epoch])]) -> Vec<Vec<String>> {
     curves
         .iter()
-        .flat_map(|(key, c)| c.iter().map(move |e| format!("{key},{},{:e},{:e},{:e}", e.epoch, e.train_mse, e.val_mse, e.lr)))
+        .flat_map(|(key, c)| c.iter().map(move |e| vec![key.to_string(), e.epoch.to_string(), format!("{:e}", e.train_mse), format!("{:e}", e.val_mse), format!("{:e}", e.lr)]))
         .collect()
 }
 
-/// Read training curves (missing file = none): (key, epoch) in file order.
+/// Columns of [`TRAINING`].
+const CURVE_COLUMNS: [&str; 5] = ["key", "epoch", "train_mse", "val_mse", "lr"];
+
+#[derive(serde::Deserialize)]
+struct CurveRecord(String, usize, f64, f64, f64);
+
+/// Read training curves (missing file = none): (key, epoch) in file order; a malformed row is
+/// an error naming the file, line and column.
 pub fn read_curves(path: &Path) -> Result<Vec<(String, Epoch)>> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(vec![]),
-        Err(e) => return Err(Error::io(path, e)),
-    };
-    text.lines()
-        .enumerate()
-        .skip(1)
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(i, l)| {
-            let f: Vec<&str> = l.split(',').collect();
-            let bad = || Error::data(path, format!("row {}: expected key,epoch,train_mse,val_mse,lr", i + 1));
-            if f.len() != 5 {
-                return Err(bad());
-            }
-            let num = |s: &str| s.parse::<f64>().map_err(|_| bad());
-            Ok((f[0].to_string(), Epoch { epoch: f[1].parse().map_err(|_| bad())?, train_mse: num(f[2])?, val_mse: num(f[3])?, lr: num(f[4])? }))
-        })
-        .collect()
+    let Some(rows) = Rows::open_if_exists(path, Trim::None)? else { return Ok(vec![]) };
+    rows.expect_header(&CURVE_COLUMNS)?;
+    Ok(rows.all::<CurveRecord>()?.into_iter().map(|CurveRecord(key, epoch, train_mse, val_mse, lr)| (key, Epoch { epoch, train_mse, val_mse, lr })).collect())
 }
 
 #[cfg(test)]

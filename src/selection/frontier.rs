@@ -115,10 +115,15 @@ pub fn trajectory(fr: &FrontierConfig, kinds: &Kinds, mc: &ModelConfig, budget: 
     Ok(s)
 }
 
-/// A reference model (paper or baseline) on one dataset: its ridge chosen on validation.
+/// A reference model (paper, baseline, or a `sized` model at one budget) on one dataset: its
+/// ridge chosen on validation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reference {
     pub role: Role,
+    /// Config model name (`gru` for the rows `gru@18`, …).
+    pub model: String,
+    /// The budget of a `sized` model; `None` for the paper and the baseline.
+    pub budget: Option<usize>,
     pub dataset: String,
     /// Ridge candidates still to run (seeds 1..=selection_seeds), if any.
     pub pending: Vec<ModelRun>,
@@ -126,9 +131,10 @@ pub struct Reference {
     pub chosen: Option<(ModelRun, f64)>,
 }
 
-fn reference(config: &Config, role: Role, mc: &ModelConfig, dataset: &str, idx: &RowIndex) -> Reference {
+fn reference(config: &Config, role: Role, mc: &ModelConfig, budget: Option<usize>, dataset: &str, idx: &RowIndex) -> Reference {
     let cands: Vec<ModelRun> = config.protocol.ridges.iter().map(|&ridge| mc.at_ridge(ridge)).collect();
-    let mut out = Reference { role, dataset: dataset.into(), pending: vec![], chosen: None };
+    let model = budget.map_or(mc.name.clone(), |_| mc.name.split('@').next().unwrap_or(&mc.name).to_string());
+    let mut out = Reference { role, model, budget, dataset: dataset.into(), pending: vec![], chosen: None };
     match choose(idx, &cands, dataset, config.protocol.selection_seeds) {
         Choice::Pending(c) => out.pending = c,
         Choice::Chosen(m, v) => out.chosen = Some((m, v)),
@@ -152,12 +158,34 @@ pub fn trajectories(config: &Config, kinds: &Kinds, rows: &[ResultRow]) -> Resul
     Ok(out)
 }
 
-/// Every reference choice of the config (datasets × references).
-pub fn references(config: &Config, rows: &[ResultRow]) -> Vec<Reference> {
-    let Some(fr) = &config.frontier else { return vec![] };
+/// A `sized` model at `budget`: its config with the kind's size parameter set to the budget,
+/// named like a search row (`gru@18`).
+pub fn sized_at(kinds: &Kinds, mc: &ModelConfig, budget: usize) -> Result<ModelConfig> {
+    let size = kinds.search_space(&mc.kind).and_then(|s| s.size).ok_or_else(|| {
+        Error::param("frontier.sized kind", &mc.kind, "a kind with one size parameter equal to the budget")
+    })?;
+    let mut m = mc.clone();
+    m.name = run_name(&mc.name, budget);
+    m.params.insert(size.into(), toml::Value::Integer(budget as i64));
+    Ok(m)
+}
+
+/// Every reference choice of the config: per dataset, the paper and the baseline, then every
+/// `sized` model at every budget.
+pub fn references(config: &Config, kinds: &Kinds, rows: &[ResultRow]) -> Result<Vec<Reference>> {
+    let Some(fr) = &config.frontier else { return Ok(vec![]) };
     let idx = RowIndex::new(rows);
-    fr.datasets
-        .iter()
-        .flat_map(|d| fr.references().into_iter().map(|(role, mc)| reference(config, role, mc, &d.name, &idx)).collect::<Vec<_>>())
-        .collect()
+    let mut out = vec![];
+    for d in &fr.datasets {
+        for (role, mc) in fr.references() {
+            out.push(reference(config, role, mc, None, &d.name, &idx));
+        }
+        for name in &fr.sized {
+            let mc = config.model(name).expect("sized frontier models are validated");
+            for &b in &fr.budgets {
+                out.push(reference(config, Role::Sized, &sized_at(kinds, mc, b)?, Some(b), &d.name, &idx));
+            }
+        }
+    }
+    Ok(out)
 }

@@ -149,7 +149,7 @@ pub const LIF: ModelSpec = ModelSpec {
     name: "lif",
     about: "out-of-tree test model: leaky integrate-and-fire population",
     build,
-    search: Some(SearchSpace { budget: "LIF: neurons = budget", sample }),
+    search: Some(SearchSpace { budget: "LIF: neurons = budget", size: None, sample }),
 };
 
 /// The registry plus `lif`.

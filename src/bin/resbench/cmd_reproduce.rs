@@ -27,6 +27,11 @@ pub struct Args {
     /// when something differs, removed otherwise).
     #[arg(long, requires = "check")]
     check_dir: Option<PathBuf>,
+    /// After the run, drop the rows of results.csv (and timings.csv, training.csv) that no stage
+    /// of this config plans any more (a model, dataset or search taken out of the config) and
+    /// write the rest in the order a run from scratch writes them.
+    #[arg(long, conflicts_with = "check")]
+    prune: bool,
     #[command(flatten)]
     shard: ShardArgs,
 }
@@ -46,7 +51,14 @@ pub fn main(a: Args) -> resbench::Result<()> {
     if shard_args::run(&a.shard, &h, &Pipeline::Reproduce)? {
         return Ok(());
     }
+    if a.prune && a.shard.shard.is_some() {
+        return Err(resbench::Error::param("--prune", "with --shard", "prune after `resbench merge`, on the whole run"));
+    }
     let s = h.reproduce()?;
+    if a.prune {
+        let p = resbench::experiment::merge::prune(&h, &Pipeline::Reproduce)?;
+        outln!("pruned: {} rows kept, {} rows no stage plans dropped", p.kept, p.dropped);
+    }
     for (stage, r) in [("selection (structure)", s.structure), ("selection (ridge)", s.ridge), ("test", s.final_), ("transfer (Table III)", s.transfer), ("ladder (Table IV)", s.ladder), ("frontier (search)", s.frontier.search), ("frontier (test)", s.frontier.test)] {
         outln!("{stage:<22} {} trials: {} run, {} already in results.csv", r.planned, r.ran, r.skipped);
     }

@@ -1,6 +1,7 @@
 //! `fig_frontier.svg`: test MSE (log) of every searched model's winner against neurons,
 //! trainable parameters, operations per sample and estimated energy per estimate
-//! ([`crate::report::energy`]) (log axes), one row of panels per dataset,
+//! ([`crate::report::energy`]) (log axes), one row of panels per dataset, with a line for each
+//! `[frontier] sized` model (run at every budget with its configured parameters),
 //! (neurons = the budget: the LSM's liquid n_exc + n_inh, the ESN's units; the LSM's 12 encoder
 //! neurons are in `frontier.csv`'s `neurons` column), with the paper's LSM (triangle) and the baseline (dashed line: it has no neurons) marked.
 //!
@@ -23,7 +24,7 @@ const BASE: RGBColor = RGBColor(90, 90, 90);
 
 type Axis = (&'static str, fn(&Point) -> f64);
 const AXES: [Axis; 4] = [
-    ("neurons (LSM liquid / ESN units)", |p| p.budget as f64),
+    ("neurons (LSM liquid / ESN units / GRU hidden)", |p| p.budget as f64),
     ("trainable parameters", |p| p.trainable as f64),
     ("operations per sample", |p| p.ops_per_sample),
     ("estimated energy per estimate (nJ)", |p| p.energy_nj),
@@ -44,8 +45,10 @@ pub fn draw(f: &Frontier, path: &Path) -> Result<()> {
     if datasets.is_empty() {
         return placeholder(path, "Accuracy–efficiency frontier", "no frontier results: configure [frontier] and run `resbench reproduce` or `resbench search`");
     }
-    let mut models: Vec<(&str, bool)> = f.points.iter().filter(|p| p.role == Role::Search).map(|p| (p.model.as_str(), p.spiking)).collect();
-    models.sort();
+    // one line per searched model, then per `sized` model (run at every budget unsearched)
+    let lined = |r: Role| r == Role::Search || r == Role::Sized;
+    let mut models: Vec<(Role, &str, bool)> = f.points.iter().filter(|p| lined(p.role)).map(|p| (p.role, p.model.as_str(), p.spiking)).collect();
+    models.sort_by(|a, b| (a.0 != Role::Search, a.1).cmp(&(b.0 != Role::Search, b.1)));
     models.dedup();
     let budgets: Vec<f64> = {
         let mut b: Vec<f64> = f.points.iter().filter(|p| p.role == Role::Search).map(|p| p.budget as f64).collect();
@@ -80,14 +83,19 @@ pub fn draw(f: &Frontier, path: &Path) -> Result<()> {
                     .label_style((FONT, LABEL_SIZE))
                     .axis_desc_style((FONT, DESC_SIZE))
                     .draw()?;
-                for (mi, (m, spiking)) in models.iter().enumerate() {
+                for (mi, (role, m, spiking)) in models.iter().enumerate() {
                     let c = COLOURS[mi % COLOURS.len()];
                     let mut line: Vec<(f64, f64)> =
-                        pts.iter().filter(|p| p.role == Role::Search && p.model == *m).map(|p| (x(p), p.test_mse.0)).filter(|p| p.0 > 0.0).collect();
+                        pts.iter().filter(|p| p.role == *role && p.model == *m).map(|p| (x(p), p.test_mse.0)).filter(|p| p.0 > 0.0).collect();
                     line.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    let label = if *role == Role::Sized {
+                        format!("`{m}` at every budget, not searched")
+                    } else {
+                        format!("best {} reservoir per budget (`{m}` search)", if *spiking { "spiking" } else { "rate" })
+                    };
                     chart
                         .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))?
-                        .label(format!("best {} reservoir per budget (`{m}` search)", if *spiking { "spiking" } else { "rate" }))
+                        .label(label)
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
                     chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
                 }

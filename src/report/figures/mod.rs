@@ -8,6 +8,7 @@ pub mod fig7;
 pub mod fig8;
 pub mod fig9;
 pub mod fig_frontier;
+pub mod fig_heatmap;
 pub mod fig_ladder;
 pub mod fig_training;
 

@@ -8,7 +8,7 @@
 use crate::reservoir::space::{Sampler, SearchSpace};
 
 /// The ESN's search space.
-pub const SPACE: SearchSpace = SearchSpace { budget: "ESN: units = budget", sample };
+pub const SPACE: SearchSpace = SearchSpace { budget: "ESN: units = budget", size: Some("units"), sample };
 
 fn sample(n: usize, s: &mut Sampler) {
     s.int("units", n);

@@ -4,7 +4,7 @@
 use crate::reservoir::space::{Sampler, SearchSpace};
 
 /// The GRU's search space.
-pub const SPACE: SearchSpace = SearchSpace { budget: "GRU: hidden = budget", sample };
+pub const SPACE: SearchSpace = SearchSpace { budget: "GRU: hidden = budget", size: Some("hidden"), sample };
 
 fn sample(n: usize, s: &mut Sampler) {
     s.int("hidden", n);

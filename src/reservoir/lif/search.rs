@@ -16,7 +16,7 @@
 use crate::reservoir::space::{Sampler, SearchSpace};
 
 /// The liquid's search space.
-pub const SPACE: SearchSpace = SearchSpace { budget: "LIF: grid_x·grid_y·grid_z ≤ budget", sample };
+pub const SPACE: SearchSpace = SearchSpace { budget: "LIF: grid_x·grid_y·grid_z ≤ budget", size: None, sample };
 
 fn sample(n: usize, s: &mut Sampler) {
     let (x, y, z) = if n >= 9 { (n / 9, 3, 3) } else { (n.max(1), 1, 1) };

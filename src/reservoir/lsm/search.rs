@@ -20,7 +20,7 @@
 use crate::reservoir::space::{sig3, Sampler, SearchSpace};
 
 /// The LSM's search space.
-pub const SPACE: SearchSpace = SearchSpace { budget: "LSM: n_exc + n_inh = budget", sample };
+pub const SPACE: SearchSpace = SearchSpace { budget: "LSM: n_exc + n_inh = budget", size: None, sample };
 
 fn sample(n: usize, s: &mut Sampler) {
     let f = s.u(0.5, 0.95);
