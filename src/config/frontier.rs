@@ -13,6 +13,7 @@
 //! test_seeds = 10                 # seeds of each winner's test evaluation
 //! paper = { name = "lsm_paper", kind = "lsm", params = { n_exc = 14, n_inh = 4 } }
 //! baseline = { name = "tdl", kind = "tdl", params = { lags = 5 } }
+//! baselines = [{ name = "nvar", kind = "nvar" }]   # more baselines without neurons
 //! sized = ["gru"]                 # names of [[models]] run at every budget unsearched
 //! [[frontier.datasets]]
 //! name = "flat"
@@ -60,6 +61,9 @@ pub struct FrontierConfig {
     /// The non-reservoir baseline, marked on the frontier (ridge chosen on validation).
     #[serde(default)]
     pub baseline: Option<ModelConfig>,
+    /// Further baselines without neurons (NVAR), marked like `baseline`.
+    #[serde(default)]
+    pub baselines: Vec<ModelConfig>,
     /// Models run at every budget with their configured parameters, the one size parameter of
     /// their kind set to the budget (`units`, `hidden`) and only the ridge chosen on validation,
     /// like the references: names of `[[models]]` (the harness checks that the kind has a size
@@ -99,6 +103,9 @@ impl FrontierConfig {
             v.push((Role::Paper, p));
         }
         if let Some(b) = &self.baseline {
+            v.push((Role::Baseline, b));
+        }
+        for b in &self.baselines {
             v.push((Role::Baseline, b));
         }
         v

@@ -218,9 +218,9 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
         fr.test_seeds,
         budget_rules.join("; "),
         fixed = if fr.sized.is_empty() {
-            format!("The paper's {paper_kind} and the baseline")
+            format!("The paper's {paper_kind} and the baselines")
         } else {
-            format!("The paper's {paper_kind}, the baseline and {} (run at every budget, not searched)", fr.sized.iter().map(|m| format!("`{m}`")).collect::<Vec<_>>().join(", "))
+            format!("The paper's {paper_kind}, the baselines and {} (run at every budget, not searched)", fr.sized.iter().map(|m| format!("`{m}`")).collect::<Vec<_>>().join(", "))
         }
     );
     let _ = writeln!(s, "{}", super::convergence::markdown(&f.searches));
@@ -236,7 +236,7 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
         }
         let _ = writeln!(s, "### `{}` ({})\n", d.name, d.path.display());
         let paper = reference(f, &d.name, Role::Paper);
-        let base = reference(f, &d.name, Role::Baseline);
+        let bases: Vec<&Point> = f.points.iter().filter(|p| p.dataset == d.name && p.role == Role::Baseline).collect();
         let _ = write!(s, "| budget |");
         for k in &kinds {
             let _ = write!(s, " {k} (best) test MSE |");
@@ -244,8 +244,11 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
         for m in &fr.sized {
             let _ = write!(s, " `{m}` (not searched) test MSE |");
         }
-        let _ = writeln!(s, " {} test MSE |", base.map(|b| b.model.as_str()).unwrap_or("baseline"));
-        let _ = writeln!(s, "|---|{}---|", "---|".repeat(kinds.len() + fr.sized.len()));
+        for b in &bases {
+            let _ = write!(s, " {} test MSE |", b.model);
+        }
+        s.push('\n');
+        let _ = writeln!(s, "|---|{}", "---|".repeat(kinds.len() + fr.sized.len() + bases.len()));
         for &b in &fr.budgets {
             let _ = write!(s, "| {b} |");
             for k in &kinds {
@@ -255,10 +258,13 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
                 let p = f.points.iter().find(|p| p.dataset == d.name && p.role == Role::Sized && p.model == *m && p.budget == b);
                 let _ = write!(s, " {} |", cell(p));
             }
-            let _ = writeln!(s, " {} |", cell(base));
+            for b in &bases {
+                let _ = write!(s, " {} |", cell(Some(b)));
+            }
+            s.push('\n');
         }
         if let Some(p) = paper {
-            let _ = writeln!(s, "| paper {} ({} liquid neurons) | {} |{}", shout(&p.kind), p.budget, cell(Some(p)), " |".repeat(kinds.len() + fr.sized.len()));
+            let _ = writeln!(s, "| paper {} ({} liquid neurons) | {} |{}", shout(&p.kind), p.budget, cell(Some(p)), " |".repeat((kinds.len() + fr.sized.len() + bases.len()).saturating_sub(1)));
         }
         let _ = writeln!(s, "\nBest spiking configuration per budget (`{}`):\n", d.name);
         let _ = writeln!(s, "| budget | val MSE | test MSE | trainable | ops / sample | energy / estimate (nJ) | ridge | params |\n|---|---|---|---|---|---|---|---|");
@@ -272,7 +278,7 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
             let _ = writeln!(s, "| {} | {} | {} | {:.1} | {:.5} |", p.role.as_str(), p.model, p.budget, p.energy_nj, p.test_mse.0);
         }
         let _ = writeln!(s, "\n{}", super::energy::CAPTION);
-        let _ = writeln!(s, "\n{}\n", verdict(f, &d.name, &fr.budgets, paper, base));
+        let _ = writeln!(s, "\n{}\n", verdict(f, &d.name, &fr.budgets, paper, &bases));
     }
     let _ = writeln!(s, "![accuracy–efficiency frontier](fig_frontier.svg)\n");
     s
@@ -280,7 +286,7 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
 
 /// Test MSE ratios of the best spiking configuration against every non-spiking search winner,
 /// the baseline and the paper's configuration, per budget.
-fn verdict(f: &Frontier, dataset: &str, budgets: &[usize], paper: Option<&Point>, base: Option<&Point>) -> String {
+fn verdict(f: &Frontier, dataset: &str, budgets: &[usize], paper: Option<&Point>, bases: &[&Point]) -> String {
     let mut v = vec![];
     for &b in budgets {
         let Some(l) = best_spiking(f, dataset, b) else { continue };
@@ -291,7 +297,7 @@ fn verdict(f: &Frontier, dataset: &str, budgets: &[usize], paper: Option<&Point>
         for e in f.points.iter().filter(|p| p.dataset == dataset && p.role == Role::Sized && p.budget == b) {
             parts.push(format!("{:.1}× the {}'s (not searched)", l.test_mse.0 / e.test_mse.0, shout(&e.kind)));
         }
-        if let Some(t) = base {
+        for t in bases {
             parts.push(format!("{:.2}× `{}`'s", l.test_mse.0 / t.test_mse.0, t.model));
         }
         if let Some(p) = paper {

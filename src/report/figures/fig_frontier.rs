@@ -20,7 +20,8 @@ use crate::results::Role;
 
 const COLOURS: [RGBColor; 4] = [RGBColor(214, 39, 40), RGBColor(31, 119, 180), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
 const PAPER: RGBColor = RGBColor(255, 127, 14);
-const BASE: RGBColor = RGBColor(90, 90, 90);
+/// Baselines without neurons: dashed lines in these colours, in config order.
+const BASES: [RGBColor; 3] = [RGBColor(90, 90, 90), RGBColor(140, 86, 75), RGBColor(23, 190, 207)];
 
 type Axis = (&'static str, fn(&Point) -> f64);
 const AXES: [Axis; 4] = [
@@ -105,14 +106,15 @@ pub fn draw(f: &Frontier, path: &Path) -> Result<()> {
                         .label(format!("the paper's network (`{}`)", p.model))
                         .legend(|(x, y)| TriangleMarker::new((x + 9, y), 6, PAPER.filled()));
                 }
-                for p in pts.iter().filter(|p| p.role == Role::Baseline) {
+                for (bi, p) in pts.iter().filter(|p| p.role == Role::Baseline).enumerate() {
+                    let base = BASES[bi % BASES.len()];
                     let y = p.test_mse.0;
                     chart
-                        .draw_series(DashedLineSeries::new(vec![(x0, y), (x1, y)], 8, 5, BASE.stroke_width(2)))?
+                        .draw_series(DashedLineSeries::new(vec![(x0, y), (x1, y)], 8, 5, base.stroke_width(2)))?
                         .label(format!("baseline without neurons (`{}`)", p.model))
-                        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BASE.stroke_width(2)));
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], base.stroke_width(2)));
                     if x(p) > 0.0 {
-                        chart.draw_series(std::iter::once(Cross::new((x(p), y), 6, BASE.stroke_width(2))))?;
+                        chart.draw_series(std::iter::once(Cross::new((x(p), y), 6, base.stroke_width(2))))?;
                     }
                 }
                 chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
