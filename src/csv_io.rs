@@ -12,6 +12,9 @@
 //! number, the header being row 1, as a spreadsheet shows it) and the column by its header name,
 //! with the offending text.
 //!
+//! Files another program writes (the NEST fixture directories) are read by column name instead,
+//! [`ByName`], with the same row numbers and errors.
+//!
 //! Writers format their numbers themselves (the project's float formatting is part of the
 //! byte-identical results, see `results::store`) and hand [`Writer`] the fields as text; it
 //! quotes a field only where CSV needs it (never for the project's own fields, which hold no
@@ -24,6 +27,9 @@ use std::sync::Arc;
 use serde::de::DeserializeOwned;
 
 use crate::error::{Error, Result};
+
+mod by_name;
+pub use by_name::ByName;
 
 /// Whether the reader trims spaces around fields (the NEST export files, written by Python's
 /// `csv`/NumPy, may pad them).
@@ -177,28 +183,34 @@ impl Rows {
     }
 
     fn field_error(&self, line: usize, e: csv::Error) -> Error {
-        let csv::ErrorKind::Deserialize { err, .. } = e.kind() else { return read_error(&self.path, line, e) };
-        let Some(c) = err.field().map(|f| f as usize) else {
-            return Error::data(&self.path, format!("row {line}: {err}"));
-        };
-        let raw = self.record.get(c).unwrap_or("");
-        let msg = match err.kind() {
-            csv::DeserializeErrorKind::ParseFloat(_) if raw.is_empty() => "empty cell; expected a number".to_string(),
-            csv::DeserializeErrorKind::ParseInt(_) if raw.is_empty() => "empty cell; expected an integer".to_string(),
-            csv::DeserializeErrorKind::ParseFloat(_) => format!("`{raw}` is not a number"),
-            csv::DeserializeErrorKind::ParseInt(_) => format!("`{raw}` is not a non-negative integer"),
-            csv::DeserializeErrorKind::ParseBool(_) => format!("`{raw}` is not `true` or `false`"),
-            csv::DeserializeErrorKind::UnexpectedEndOfRow => "missing".to_string(),
-            csv::DeserializeErrorKind::InvalidUtf8(_) => "not UTF-8 text".to_string(),
-            other => other.to_string(),
-        };
-        self.cell(line, c, msg)
+        deserialize_error(&self.path, line, e, &self.record, |c| self.column_name(c))
     }
 }
 
-/// Every record of a file as text fields with its row number, records of any length (the NEST
-/// export files, whose optional trailing columns the caller checks cell by cell); a record that
-/// is one empty field (a line of spaces, trimmed) is skipped like a blank line.
+/// A failed deserialisation of `record` (row `line`) as an error naming the column (`name` of
+/// the field's position) and the offending text.
+fn deserialize_error(path: &Path, line: usize, e: csv::Error, record: &csv::StringRecord, name: impl Fn(usize) -> String) -> Error {
+    let csv::ErrorKind::Deserialize { err, .. } = e.kind() else { return read_error(path, line, e) };
+    let Some(c) = err.field().map(|f| f as usize) else {
+        return Error::data(path, format!("row {line}: {err}"));
+    };
+    let raw = record.get(c).unwrap_or("");
+    let msg = match err.kind() {
+        csv::DeserializeErrorKind::ParseFloat(_) if raw.is_empty() => "empty cell; expected a number".to_string(),
+        csv::DeserializeErrorKind::ParseInt(_) if raw.is_empty() => "empty cell; expected an integer".to_string(),
+        csv::DeserializeErrorKind::ParseFloat(_) => format!("`{raw}` is not a number"),
+        csv::DeserializeErrorKind::ParseInt(_) => format!("`{raw}` is not a non-negative integer"),
+        csv::DeserializeErrorKind::ParseBool(_) => format!("`{raw}` is not `true` or `false`"),
+        csv::DeserializeErrorKind::UnexpectedEndOfRow => "missing".to_string(),
+        csv::DeserializeErrorKind::InvalidUtf8(_) => "not UTF-8 text".to_string(),
+        other => other.to_string(),
+    };
+    Error::Cell { file: path.to_path_buf(), row: line, column: name(c), msg }
+}
+
+/// Every record of a file as text fields with its row number, records of any length (header-less
+/// numeric tables, and finding a ragged row); a record that is one empty field (a line of
+/// spaces, trimmed) is skipped like a blank line.
 pub fn records(path: &Path, trim: Trim) -> Result<Vec<(usize, Vec<String>)>> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let mut rows = Rows::new(path, bytes, trim, true)?;

@@ -1,5 +1,6 @@
-//! The bad-input corpus (tests/bad_inputs/cases.toml): every malformed dataset or config makes the
-//! real binary exit non-zero, without a panic, with a message naming the file and the row/field.
+//! The bad-input corpus (tests/bad_inputs/cases.toml): every malformed dataset, config or NEST
+//! replay directory makes the real binary exit non-zero, without a panic, with a message naming
+//! the file and the row/field.
 //! The well-formed variants under tests/bad_inputs/good/ must load and run.
 
 use std::path::{Path, PathBuf};
@@ -77,6 +78,17 @@ fn well_formed_variants_load_and_run() {
         n += 1;
     }
     assert!(n >= 4);
+}
+
+/// The NEST replay directories the bad cases are made from (tests/bad_inputs/make_nest.py)
+/// replay cleanly: each case's error comes from its one defect.
+#[test]
+fn the_nest_base_directories_replay_with_all_match() {
+    for dir in ["nest/lsm_base", "nest/lif_base"] {
+        let out = resbench(&["replay".to_string(), corpus().join(dir).to_string_lossy().into_owned()]);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success() && stdout.contains("ALL MATCH"), "{dir}: {stdout}{}", String::from_utf8_lossy(&out.stderr));
+    }
 }
 
 /// Output into a pipe whose reader has gone (`resbench list | true`) ends the program quietly

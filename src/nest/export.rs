@@ -36,6 +36,8 @@ use crate::snn::poisson::{Poisson, Trains};
 use crate::snn::sim::simulate;
 use crate::snn::time::{stamp_ms, H};
 
+use super::fixture::repr as f;
+
 /// Fraction of the exported samples the encoding is fitted on (the harness's training part).
 pub const FIT_FRAC: f64 = 0.8;
 
@@ -79,11 +81,6 @@ impl<T: Trains> Trains for Logged<T> {
         }
         e
     }
-}
-
-/// Python-`repr`-like float (always a decimal point or exponent, shortest round trip).
-fn f(v: f64) -> String {
-    format!("{v:?}")
 }
 
 /// Write `lsm` with `inputs` (n × 12, pA) to `dir` in the fixture format.

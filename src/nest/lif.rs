@@ -25,9 +25,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use ndarray::{Array2, ArrayView2};
+use serde::Deserialize;
 
 use crate::atomic_file;
-use crate::csv_io::{self, Trim};
 use crate::error::{Error, Result};
 use crate::reservoir::lif::build::LifNet;
 use crate::reservoir::lif::engine::Engine;
@@ -39,19 +39,16 @@ use crate::reservoir::check_inputs;
 use crate::snn::current_input::CurrentInput;
 use crate::snn::liquid_state::LiquidState;
 use crate::snn::network::CurrentConn;
-use crate::snn::sim::Observer;
-use crate::snn::time::{delay_steps, ms_to_steps, H};
+use crate::snn::time::{delay_steps, last_slice_start, ms_to_steps, H};
 use crate::snn::tsodyks::Tsodyks;
 
+use super::fixture::{self, cell, matrix, repr as f, table, Meta};
 pub use super::report::{Report, STATE_TOL};
 use super::report::Wording;
+use super::trace::{Trace, VmSample};
 
 /// V_m is recorded for this long (ms) from the start (meta.json `vm_ms`).
 pub const VM_MS: f64 = 10.0;
-
-fn f(v: f64) -> String {
-    format!("{v:?}")
-}
 
 /// Write `lif` with `inputs` (n × channels, pA) to `dir`; returns (steps, synapses).
 pub fn export(lif: &Lif, inputs: ArrayView2<f64>, dir: &Path) -> Result<(u64, usize)> {
@@ -124,32 +121,44 @@ pub fn export(lif: &Lif, inputs: ArrayView2<f64>, dir: &Path) -> Result<(u64, us
 
 /// Whether `dir` holds a `lif` directory (its meta.json says `"kind": "lif"`).
 pub fn is_lif_dir(dir: &Path) -> bool {
-    std::fs::read_to_string(dir.join("meta.json")).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok()).is_some_and(|m| m["kind"] == "lif")
+    Meta::load(dir).is_ok_and(|m| m.text("kind") == Some("lif"))
 }
 
-fn cell(file: &Path, row: usize, column: &str, msg: String) -> Error {
-    Error::Cell { file: file.to_path_buf(), row, column: column.to_string(), msg }
+/// A row of `neurons.csv`: index, type (E or I), V_m(0), t_ref_ms.
+#[derive(Deserialize)]
+struct Neuron {
+    index: usize,
+    ty: String,
+    v_m: f64,
+    t_ref_ms: f64,
 }
 
-/// Rows of a CSV with a header: (header, (line number, cells)), through `crate::csv_io`.
-fn table(path: &Path) -> Result<(Vec<String>, Vec<(usize, Vec<String>)>)> {
-    let mut rows = csv_io::records(path, Trim::All)?.into_iter();
-    let header = rows.next().map(|(_, h)| h).unwrap_or_default();
-    Ok((header, rows.collect()))
+/// Columns of `connections.csv` (every synapse is a tsodyks_synapse), in [`Conn`]'s order.
+const CONN: [&str; 11] = ["pre", "post", "weight", "delay_ms", "U", "u", "x", "y", "tau_psc", "tau_fac", "tau_rec"];
+
+/// A row of `connections.csv`.
+#[derive(Deserialize)]
+struct Conn {
+    pre: usize,
+    post: u32,
+    weight: f64,
+    delay_ms: f64,
+    big_u: f64,
+    u: f64,
+    x: f64,
+    y: f64,
+    tau_psc: f64,
+    tau_fac: f64,
+    tau_rec: f64,
 }
 
-/// One numeric column of a row by header name.
-fn get<T: std::str::FromStr>(path: &Path, header: &[String], row: usize, cells: &[String], col: &str) -> Result<T> {
-    let k = header.iter().position(|h| h == col).ok_or_else(|| cell(path, 1, col, format!("missing column `{col}`")))?;
-    let v = cells.get(k).ok_or_else(|| cell(path, row, col, "missing cell".into()))?;
-    v.parse::<T>().map_err(|_| cell(path, row, col, format!("`{v}` is not a number")))
-}
-
-fn matrix(path: &Path) -> Result<Vec<Vec<f64>>> {
-    csv_io::records(path, Trim::All)?
-        .into_iter()
-        .map(|(r, cells)| cells.iter().map(|v| v.parse::<f64>().map_err(|_| cell(path, r, "value", format!("`{v}` is not a number")))).collect())
-        .collect()
+/// A row of `currents.csv`: generator, target, weight, delay_ms.
+#[derive(Deserialize)]
+struct Current {
+    gen: u32,
+    target: u32,
+    weight: f64,
+    delay_ms: f64,
 }
 
 /// A loaded directory.
@@ -175,55 +184,47 @@ pub struct LifCase {
 impl LifCase {
     /// Load `dir` (errors name the file, row and column).
     pub fn load(dir: &Path) -> Result<LifCase> {
-        let mp = dir.join("meta.json");
-        let meta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&mp).map_err(|e| Error::io(&mp, e))?).map_err(|e| Error::data(&mp, e.to_string()))?;
-        let num = |k: &str| meta[k].as_f64().ok_or_else(|| Error::data(&mp, format!("`{k}` missing or not a number")));
-        let nm = |k: &str| meta["neuron"][k].as_f64().ok_or_else(|| Error::data(&mp, format!("`neuron.{k}` missing or not a number")));
-        let params: LifParams = serde_json::from_value(meta["params"].clone()).map_err(|e| Error::data(&mp, format!("params: {e}")))?;
-        let prop = Propagators::new(nm("tau_m")?, nm("C_m")?, nm("tau_syn_ex")?, nm("tau_syn_in")?, H)?;
-        let (e_l, theta, reset, i_e) = (nm("E_L")?, nm("V_th")?, nm("V_reset")?, nm("I_e")?);
+        let meta = Meta::load(dir)?;
+        let num = |k: &str| meta.num(k);
+        let params: LifParams = meta.parse("params")?;
+        let prop = Propagators::new(num("neuron.tau_m")?, num("neuron.C_m")?, num("neuron.tau_syn_ex")?, num("neuron.tau_syn_in")?, H)?;
+        let (e_l, theta, reset, i_e) = (num("neuron.E_L")?, num("neuron.V_th")?, num("neuron.V_reset")?, num("neuron.I_e")?);
         let np = dir.join("neurons.csv");
-        let (h, rows) = table(&np)?;
         let (mut inh, mut v_init, mut consts) = (vec![], vec![], vec![]);
-        for (r, c) in &rows {
-            let i: usize = get(&np, &h, *r, c, "index")?;
-            if i != inh.len() {
-                return Err(cell(&np, *r, "index", format!("{i}, expected {}", inh.len())));
+        for (r, c) in table(&np, &["index", "type", "V_m", "t_ref_ms"], &[])?.all::<Neuron>()? {
+            if c.index != inh.len() {
+                return Err(cell(&np, r, "index", format!("{}, expected {}", c.index, inh.len())));
             }
-            let ty = c.get(1).map(String::as_str).unwrap_or("");
-            inh.push(match ty { "E" => false, "I" => true, _ => return Err(cell(&np, *r, "type", format!("`{ty}`, expected E or I"))) });
-            v_init.push(get::<f64>(&np, &h, *r, c, "V_m")? - e_l);
-            let t_ref: f64 = get(&np, &h, *r, c, "t_ref_ms")?;
-            consts.push(Consts { theta: theta - e_l, reset: reset - e_l, ref_steps: ms_to_steps(t_ref) as u32, i_e });
+            inh.push(match c.ty.as_str() { "E" => false, "I" => true, ty => return Err(cell(&np, r, "type", format!("`{ty}`, expected E or I"))) });
+            v_init.push(c.v_m - e_l);
+            consts.push(Consts { theta: theta - e_l, reset: reset - e_l, ref_steps: ms_to_steps(c.t_ref_ms) as u32, i_e });
         }
         let n = inh.len();
         let cp = dir.join("connections.csv");
-        let (h, rows) = table(&cp)?;
+        let rows = table(&cp, &CONN, &[])?.all::<Conn>()?;
         let mut off = vec![0u32];
         let mut syn = Vec::with_capacity(rows.len());
         let mut pre_last = 0usize;
-        for (r, c) in &rows {
-            let pre: usize = get(&cp, &h, *r, c, "pre")?;
-            let post: u32 = get(&cp, &h, *r, c, "post")?;
+        for (r, c) in rows {
+            let (pre, post) = (c.pre, c.post);
             if pre < pre_last || pre >= n || post as usize >= n {
-                return Err(cell(&cp, *r, "pre", format!("{pre} → {post}: rows grouped by ascending pre, indices < {n}")));
+                return Err(cell(&cp, r, "pre", format!("{pre} → {post}: rows grouped by ascending pre, indices < {n}")));
             }
             while off.len() <= pre {
                 off.push(syn.len() as u32);
             }
             pre_last = pre;
-            let g = |k: &str| get::<f64>(&cp, &h, *r, c, k);
             syn.push(Tsodyks {
                 target: post,
-                delay: delay_steps(g("delay_ms")?).max(1) as u32,
-                w: g("weight")?,
-                big_u: g("U")?,
-                tau_psc: g("tau_psc")?,
-                tau_fac: g("tau_fac")?,
-                tau_rec: g("tau_rec")?,
-                u: g("u")?,
-                x: g("x")?,
-                y: g("y")?,
+                delay: delay_steps(c.delay_ms).max(1) as u32,
+                w: c.weight,
+                big_u: c.big_u,
+                tau_psc: c.tau_psc,
+                tau_fac: c.tau_fac,
+                tau_rec: c.tau_rec,
+                u: c.u,
+                x: c.x,
+                y: c.y,
                 t_last: 0.0,
             });
         }
@@ -231,16 +232,11 @@ impl LifCase {
             off.push(syn.len() as u32);
         }
         let up = dir.join("currents.csv");
-        let (h, rows) = table(&up)?;
-        let mut currents = Vec::with_capacity(rows.len());
-        for (r, c) in &rows {
-            currents.push(CurrentConn {
-                gen: get(&up, &h, *r, c, "gen")?,
-                target: get(&up, &h, *r, c, "target")?,
-                delay: delay_steps(get(&up, &h, *r, c, "delay_ms")?).max(1) as u32,
-                w: get(&up, &h, *r, c, "weight")?,
-            });
-        }
+        let currents: Vec<CurrentConn> = table(&up, &["gen", "target", "weight", "delay_ms"], &[])?
+            .all::<Current>()?
+            .into_iter()
+            .map(|(_, c)| CurrentConn { gen: c.gen, target: c.target, delay: delay_steps(c.delay_ms).max(1) as u32, w: c.weight })
+            .collect();
         let x = matrix(&dir.join("input.csv"))?;
         let n_pat = x.len();
         let n_in = x.first().map_or(0, Vec::len);
@@ -248,32 +244,12 @@ impl LifCase {
         let delays = syn.iter().map(|s| s.delay as u64).chain(currents.iter().map(|c| c.delay as u64));
         let (min_delay, max_delay) = delays.fold((u64::MAX, 1u64), |(lo, hi), d| (lo.min(d), hi.max(d)));
         let pos = (0..n).map(|i| crate::reservoir::lif::build::position(&params, i)).collect();
-        let spike_input = match meta["input"].as_str() {
+        let spike_input = match meta.text("input") {
             None | Some("current") => false,
             Some("poisson") => true,
-            Some(o) => return Err(Error::data(&mp, format!("`input` is `{o}`, expected `current` or `poisson`"))),
+            Some(o) => return Err(meta.error(format!("`input` is `{o}`, expected `current` or `poisson`"))),
         };
-        let mut spikes = SpikeInput::none();
-        if spike_input {
-            let sp = dir.join("input_spikes.csv");
-            let (h, rows) = table(&sp)?;
-            let mut by_gen: Vec<Vec<u64>> = vec![Vec::new(); n_in];
-            for (r, c) in &rows {
-                let g: usize = get(&sp, &h, *r, c, "gen")?;
-                let s: u64 = get(&sp, &h, *r, c, "stamp")?;
-                let q = by_gen.get_mut(g).ok_or_else(|| cell(&sp, *r, "gen", format!("{g}, expected an input channel < {n_in}")))?;
-                if s == 0 || q.last().is_some_and(|&l| s <= l + 1) {
-                    return Err(cell(&sp, *r, "stamp", format!("{s}: stamps of one generator are ≥ 1 and strictly increasing")));
-                }
-                q.push(s - 1);
-            }
-            spikes = SpikeInput::new(&currents, n_in, 0);
-            for (g, q) in by_gen.iter().enumerate() {
-                for &m in q {
-                    spikes.push(g, m);
-                }
-            }
-        }
+        let spikes = if spike_input { input_spikes(&dir.join("input_spikes.csv"), &currents, n_in)? } else { SpikeInput::none() };
         let net = LifNet { n, inh, pos, prop, consts, v_init, off, syn, currents, spike_input, n_in, min_delay: min_delay.min(max_delay), max_delay };
         Ok(LifCase {
             dir: dir.to_path_buf(),
@@ -292,8 +268,7 @@ impl LifCase {
 
     /// Run and compare with NEST's outputs in the directory.
     pub fn check(&self) -> Result<Report> {
-        let md = self.net.min_delay.max(1);
-        let last_slice = ((self.n_steps.max(1) - 1) / md) * md;
+        let last_slice = last_slice_start(self.n_steps, self.net.min_delay);
         let gens;
         let currents = if self.net.spike_input {
             CurrentInput::new(&[], &[])
@@ -305,38 +280,17 @@ impl LifCase {
         let all: Vec<usize> = (0..self.net.n).collect();
         let n_pat = self.inputs.nrows();
         let state = LiquidState::new(&all, self.net.n, self.first, self.interval, n_pat, self.window, self.tau);
-        let mut rec = Rec { spikes: vec![], vm: vec![], vm_until: ms_to_steps(self.vm_ms) as u64 };
-        let mut obs = (state, &mut rec);
+        let mut obs = (state, Trace::new(self.net.n, ms_to_steps(self.vm_ms) as u64, false));
         engine.advance(self.n_steps, &mut obs);
-        let ws = obs.0.window_sum;
+        let (state, rec) = obs;
         let mut rep = Report::new(Wording { vm: "V_m", vm_file: "vm.csv", ..Wording::default() });
-        // spikes
-        let sp = self.dir.join("spikes.csv");
-        let (h, rows) = table(&sp)?;
-        let mut nest = Vec::with_capacity(rows.len());
-        for (r, c) in &rows {
-            nest.push((get::<u64>(&sp, &h, *r, c, "step")?, get::<usize>(&sp, &h, *r, c, "index")?));
-        }
-        rep.spikes(nest, rec.spikes.clone());
-        // V_m
-        let vp = self.dir.join("vm.csv");
-        let (h, rows) = table(&vp)?;
-        for (r, c) in &rows {
-            let (i, m, v): (usize, u64, f64) = (get(&vp, &h, *r, c, "index")?, get(&vp, &h, *r, c, "step")?, get(&vp, &h, *r, c, "V_m")?);
-            rep.vm_samples += 1;
-            let k = m as usize * self.net.n + i;
-            let ours = rec.vm.get(k).copied().unwrap_or(f64::NAN);
-            if ours.to_bits() == v.to_bits() {
-                rep.vm_matched += 1;
-            } else if rep.first_vm_mismatch.is_none() {
-                rep.first_vm_mismatch = Some((i, m, v, ours));
-            }
-        }
+        rep.spikes(fixture::spikes(&self.dir.join("spikes.csv"))?, rec.spikes.clone());
+        rec.compare(&vm_samples(&self.dir.join("vm.csv"), self.net.n)?, &mut rep);
         // states (optional: they follow from the spikes)
         let sp = self.dir.join("states.csv");
         if sp.exists() {
-            let st = matrix(&sp)?;
-            for (k, row) in st.iter().enumerate() {
+            let ws = &state.window_sum;
+            for (k, row) in matrix(&sp)?.iter().enumerate() {
                 for (i, &v) in row.iter().enumerate() {
                     rep.state(v, ws.get(k * self.net.n + i).copied());
                 }
@@ -344,33 +298,42 @@ impl LifCase {
         } else {
             rep.states_skipped = true;
         }
-        // final synapses
-        let fp = self.dir.join("connections_final.csv");
-        let (h, rows) = table(&fp)?;
         let fin = engine.synapses();
-        for (k, (r, c)) in rows.iter().enumerate() {
-            let g = |col: &str| get::<f64>(&fp, &h, *r, c, col);
-            rep.synapse((g("u")?, g("x")?, g("y")?), fin.get(k));
+        for (k, uxy) in fixture::final_synapses(&self.dir.join("connections_final.csv"))?.into_iter().enumerate() {
+            rep.synapse(uxy, fin.get(k));
         }
         Ok(rep)
     }
 }
 
-struct Rec {
-    spikes: Vec<(u64, usize)>,
-    vm: Vec<f64>,
-    vm_until: u64,
-}
-
-impl Observer for Rec {
-    const WANTS_STEP: bool = true;
-    fn spike(&mut self, neuron: usize, stamp: u64) {
-        self.spikes.push((stamp, neuron));
+/// The input spike times of `input_spikes.csv` (gen, stamp) as the engine's spike input through
+/// `currents` (the generators' synapses).
+fn input_spikes(path: &Path, currents: &[CurrentConn], n_in: usize) -> Result<SpikeInput> {
+    let mut by_gen: Vec<Vec<u64>> = vec![Vec::new(); n_in];
+    for (r, (g, s)) in table(path, &["gen", "stamp"], &[])?.all::<(usize, u64)>()? {
+        let q = by_gen.get_mut(g).ok_or_else(|| cell(path, r, "gen", format!("{g}, expected an input channel < {n_in}")))?;
+        if s == 0 || q.last().is_some_and(|&l| s <= l + 1) {
+            return Err(cell(path, r, "stamp", format!("{s}: stamps of one generator are ≥ 1 and strictly increasing")));
+        }
+        q.push(s - 1);
     }
-    fn step_end(&mut self, m: u64, v: &[f64], _u: &[f64]) {
-        if m < self.vm_until {
-            self.vm.extend_from_slice(v);
+    let mut spikes = SpikeInput::new(currents, n_in, 0);
+    for (g, q) in by_gen.iter().enumerate() {
+        for &m in q {
+            spikes.push(g, m);
         }
     }
+    Ok(spikes)
 }
 
+/// NEST's V_m samples, `vm.csv` (index, step m, V_m after step m).
+fn vm_samples(path: &Path, n: usize) -> Result<Vec<VmSample>> {
+    let mut out = Vec::new();
+    for (r, (index, step, v)) in table(path, &["index", "step", "V_m"], &[])?.all::<(usize, u64, f64)>()? {
+        if index >= n {
+            return Err(cell(path, r, "index", format!("{index}, expected a neuron < {n}")));
+        }
+        out.push(VmSample { index, step, v, u: None });
+    }
+    Ok(out)
+}

@@ -10,11 +10,16 @@
 //! * [`lif`]: the same for the `lif` liquid (`resbench export-lif`, `scripts/peers/nest_lif.py`;
 //!   `resbench replay` recognises its directories by `meta.json`).
 //!
-//! * [`report`]: what a replay matched, one report for both.
+//! * [`report`]: what a replay matched, one report for both;
+//! * `fixture` and `trace` (private): the one reader of every fixture file (by column name,
+//!   errors naming file, row and column) with the one float formatter of the exports, and the one
+//!   observer of a replayed run with its membrane comparison, for both replays.
 //!
 //! Nothing in the experiment pipeline depends on this module.
 
 pub mod export;
+mod fixture;
 pub mod lif;
 pub mod replay;
 pub mod report;
+mod trace;

@@ -6,7 +6,7 @@
 //!
 //! | file | what | reference |
 //! |---|---|---|
-//! | [`time`] | 0.1 ms grid, integer steps/stamps, delay rounding `floor(d/h + 0.5)` | §1.1 |
+//! | [`time`] | 0.1 ms grid, integer steps/stamps, delay rounding `floor(d/h + 0.5)`, the never-delivered last `min_delay` slice | §1.1 |
 //! | [`ring`] | ring buffers: dense slot-major rows, and sparse per-slot spike event lists (used) | §1.1 |
 //! | [`izhikevich`] | the neuron: forward Euler in NEST's operation order | §1.2 |
 //! | [`step_current`] | `step_current_generator` | §1.3 |

@@ -161,6 +161,6 @@ pub(super) fn whole_run<'a>(net: &'a Network, n_steps: u64, gens: &'a [StepCurre
     if gens.len() != net.n_gens {
         return Err(Error::param("generators", gens.len(), &format!("{} step current generators", net.n_gens)));
     }
-    let last_slice = ((n_steps.max(1) - 1) / net.min_delay) * net.min_delay;
+    let last_slice = super::time::last_slice_start(n_steps, net.min_delay);
     Ok((CurrentInput::new(&net.currents, gens), last_slice))
 }

@@ -26,6 +26,17 @@ pub fn ms_to_steps(t_ms: f64) -> i64 {
     (t_ms / H).round() as i64
 }
 
+/// The first step of the last `min_delay` slice of a run of `n_steps` steps: spikes emitted in
+/// this step or later are recorded but never delivered (docs/nest-semantics.md §1.1, "Slices and
+/// `min_delay`"). NEST delivers a slice's spikes at its end, and the run ends before the last
+/// slice's would be, so their synapse code (tsodyks updates) never runs. Every engine, input-share
+/// count and replay takes the rule from here. A `min_delay` below one step counts as one.
+#[inline]
+pub fn last_slice_start(n_steps: u64, min_delay: u64) -> u64 {
+    let md = min_delay.max(1);
+    ((n_steps.max(1) - 1) / md) * md
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -40,5 +51,17 @@ mod tests {
         assert_eq!(stamp_ms(151), 15.1); // 0.001·15100
         assert_eq!(151.0 * H, 15.100000000000001); // how GetConnections prints d·h
         assert_eq!(stamp_ms(10), 1.0);
+    }
+
+    #[test]
+    fn the_last_slice_starts_at_the_last_multiple_of_min_delay_before_the_end() {
+        // 120,010 steps in slices of 10: the last slice is steps 120,000..120,010.
+        assert_eq!(last_slice_start(120_010, 10), 120_000);
+        assert_eq!(last_slice_start(120_011, 10), 120_010);
+        assert_eq!(last_slice_start(20, 10), 10);
+        assert_eq!(last_slice_start(5, 10), 0);
+        assert_eq!(last_slice_start(0, 10), 0);
+        assert_eq!(last_slice_start(7, 0), 6);
+        assert_eq!(last_slice_start(7, 1), 6);
     }
 }

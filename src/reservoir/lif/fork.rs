@@ -16,7 +16,7 @@ use crate::snn::fork::{self, Resumable};
 use crate::snn::liquid_state::LiquidState;
 use crate::snn::sim::Observer;
 use crate::snn::step_current::StepCurrent;
-use crate::snn::time::ms_to_steps;
+use crate::snn::time::{last_slice_start, ms_to_steps};
 
 impl Lif {
     /// Runs over `inputs` (current input, one length) sharing their common prefix.
@@ -29,8 +29,7 @@ impl Lif {
             gens.push(generators(*x, self.net.n_in, on, iv)?);
         }
         let n_steps = self.steps_for(n);
-        let md = self.net.min_delay.max(1);
-        let last_slice = ((n_steps.max(1) - 1) / md) * md;
+        let last_slice = last_slice_start(n_steps, self.net.min_delay);
         let fork = fork::shared_steps(&self.net.currents, &gens, n_steps);
         let engine = Engine::new(&self.net, CurrentInput::new(&self.net.currents, &gens[0]), last_slice, self.simd);
         let p = &self.params;

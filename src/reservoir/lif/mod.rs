@@ -52,7 +52,7 @@ use crate::snn::liquid_state::LiquidState;
 use crate::snn::sim::{Observer, SpikeRecorder};
 use crate::snn::step_current::StepCurrent;
 use crate::simd::Simd;
-use crate::snn::time::{ms_to_steps, stamp_ms};
+use crate::snn::time::{last_slice_start, ms_to_steps, stamp_ms};
 use build::LifNet;
 use engine::Engine;
 use spikes::SpikeInput;
@@ -221,8 +221,7 @@ impl Lif {
         let n = inputs.nrows();
         let (on, iv, first) = self.grid();
         let n_steps = self.steps_for(n);
-        let md = self.net.min_delay.max(1);
-        let last_slice = ((n_steps.max(1) - 1) / md) * md;
+        let last_slice = last_slice_start(n_steps, self.net.min_delay);
         let gens;
         let currents = if self.net.spike_input {
             CurrentInput::new(&[], &[])

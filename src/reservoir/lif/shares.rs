@@ -23,7 +23,7 @@ use super::Lif;
 use crate::error::Result;
 use crate::reservoir::InputShares;
 use crate::snn::sim::SpikeRecorder;
-use crate::snn::time::{stamp_ms, H};
+use crate::snn::time::{last_slice_start, stamp_ms, H};
 
 /// Source groups, in column order.
 pub const SOURCES: [&str; 4] = ["liquid E", "liquid I", "input", "background"];
@@ -37,8 +37,7 @@ impl Lif {
         let p = &self.params;
         let c_m = p.c_m_pf();
         let n_steps = self.steps_for(inputs.nrows());
-        let md = net.min_delay.max(1);
-        let last_slice = ((n_steps.max(1) - 1) / md) * md;
+        let last_slice = last_slice_start(n_steps, net.min_delay);
         let mut amount = vec![vec![0.0f64; SOURCES.len()]; net.n];
         let mut events = vec![vec![0u64; SOURCES.len()]; net.n];
         let mut tso = net.syn.clone();

@@ -19,7 +19,7 @@ use crate::error::Result;
 use crate::reservoir::InputShares;
 use crate::seed::{self, Purpose};
 use crate::snn::poisson::{Poisson, Trains};
-use crate::snn::time::{stamp_ms, H};
+use crate::snn::time::{last_slice_start, stamp_ms, H};
 
 /// Source groups, in column order.
 pub const SOURCES: [&str; 4] = ["liquid E", "liquid I", "encoders", "noise"];
@@ -34,7 +34,7 @@ impl Lsm {
         let (n_in, n_exc) = (self.n_in, self.params.n_exc);
         let n = net.neurons();
         let (_, _, n_steps) = self.schedule(inputs.nrows());
-        let last_slice = ((n_steps.max(1) - 1) / net.min_delay()) * net.min_delay();
+        let last_slice = last_slice_start(n_steps, net.min_delay());
         let group = |j: usize| if j < n_in { 2 } else if j < n_in + n_exc { 0 } else { 1 };
         let mut amount = vec![vec![0.0f64; SOURCES.len()]; n];
         let mut events = vec![vec![0u64; SOURCES.len()]; n];
