@@ -1,4 +1,4 @@
-//! Deployment latency (README "Use a trained estimator on your robot"): one sample through a
+//! Deployment latency (docs/deployment.md §4, "Estimator files"): one sample through a
 //! trained estimator — encode, `Stepper::step`, GRF and contact readouts — for every registered
 //! model with its default parameters, trained on `datasets/lilibot_flat.csv`.
 //!

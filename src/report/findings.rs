@@ -117,14 +117,19 @@ fn frontier(f: &Frontier) -> Vec<String> {
         let at: Vec<_> = pts.iter().filter(|p| p.budget == top).collect();
         let best = |spiking: bool| at.iter().filter(|p| p.spiking == spiking).min_by(|a, b| a.test_mse.0.total_cmp(&b.test_mse.0));
         if let (Some(s), Some(r)) = (best(true), best(false)) {
-            parts.push(format!(
+            let mut p = format!(
                 "on `{d}` at {top} neurons the best spiking liquid (`{}`) has test MSE {}, {:.1}× the best non-spiking model there (`{}`, {})",
                 s.model,
                 sig(s.test_mse.0),
                 s.test_mse.0 / r.test_mse.0,
                 r.model,
                 sig(r.test_mse.0)
-            ));
+            );
+            let base = f.points.iter().filter(|p| p.dataset == d && p.role == Role::Baseline).min_by(|a, b| a.test_mse.0.total_cmp(&b.test_mse.0));
+            if let Some(b) = base {
+                let _ = write!(p, ", and the best model without neurons (`{}`) has {}", b.model, sig(b.test_mse.0));
+            }
+            parts.push(p);
         }
     }
     if parts.is_empty() {
