@@ -70,12 +70,12 @@ impl Ridge {
         self.fitted.as_ref().map(|f| f.weights.clone().into_pyarray(py_))
     }
 
-    /// `"cholesky"` or `"eigen"` (minimum-norm fallback), None before `fit`.
+    /// `"cholesky"` or `"svd"` (minimum-norm least-squares fallback), None before `fit`.
     #[getter]
     fn solver(&self) -> Option<&'static str> {
         self.fitted.as_ref().map(|f| match f.solver {
             resbench::readout::ridge::Solver::Cholesky => "cholesky",
-            resbench::readout::ridge::Solver::Eigen => "eigen",
+            resbench::readout::ridge::Solver::Svd => "svd",
             // not reachable from `Ridge.fit`; named for completeness
             resbench::readout::ridge::Solver::Rls => "rls",
         })

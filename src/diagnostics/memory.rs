@@ -83,7 +83,7 @@ pub fn memory_capacity(states: ArrayView2<f64>, u: &[f64], washout: usize, max_l
         let a: Vec<f64> = xc.iter().copied().collect();
         Some(
             crate::linalg::ThinSvd::new(&a, t, p)
-                .ok_or_else(|| Error::numerical("memory capacity SVD", "the Jacobi sweeps did not converge"))?,
+                .ok_or_else(|| Error::numerical("memory capacity SVD", "the SVD iteration did not converge"))?,
         )
     };
     let r = numerical_rank(svd.as_ref().map(|d| d.s.as_slice()).unwrap_or(&[]), t, p);

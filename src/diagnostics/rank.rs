@@ -70,7 +70,7 @@ fn singular_values(m: &Array2<f64>) -> Result<Vec<f64>> {
     let (a, r, c): (Vec<f64>, usize, usize) =
         if rows >= cols { (m.iter().copied().collect(), rows, cols) } else { (m.t().iter().copied().collect(), cols, rows) };
     let svd = crate::linalg::ThinSvd::new(&a, r, c)
-        .ok_or_else(|| Error::numerical("kernel quality SVD", "the Jacobi sweeps did not converge"))?;
+        .ok_or_else(|| Error::numerical("kernel quality SVD", "the SVD iteration did not converge"))?;
     Ok(svd.s)
 }
 

@@ -1,28 +1,37 @@
 //! Dense linear algebra for everything that feeds a result: the ridge readout's normal
-//! equations and the ESN's spectral radius (`docs/protocol.md` §6, `docs/models.md` §3).
+//! equations and the ESN's spectral radius (`docs/protocol.md` §6, `docs/models.md` §3), and the
+//! diagnostics' SVDs.
 //!
-//! Written out in plain scalar `f64` loops with a fixed order of operations, so the same inputs
-//! give the same bits on every x86-64 (or other IEEE-754) machine, whatever its SIMD width or
-//! BLAS build. A system BLAS/LAPACK picks kernels per CPU (OpenBLAS has separate Haswell and
-//! SkylakeX kernels, with different blocking and FMA use), which moved every committed metric
-//! in its last digits from one machine to the next. Rust never contracts `a * b + c` into a
-//! fused multiply-add on its own, and LLVM vectorises only across independent elements here
-//! (never a reduction), so vectorisation leaves the bits alone.
+//! Cholesky ([`Cholesky`]) and the eigenvalues ([`eigenvalues`], through the real Schur form)
+//! are `nalgebra`'s, behind thin wrappers that take and give row-major slices. nalgebra's
+//! decompositions are generic Rust with no run-time CPU dispatch, so the same inputs give the
+//! same bits on every x86-64 (or other IEEE-754) machine; what it does dispatch at run time is
+//! its matrix–matrix product (`matrixmultiply` picks AVX/FMA kernels per CPU), which these
+//! wrappers never call. A system BLAS/LAPACK picks kernels per CPU too (OpenBLAS has separate
+//! Haswell and SkylakeX kernels, with different blocking and FMA use), which moved every
+//! committed metric in its last digits from one machine to the next.
 //!
-//! Row-major `&[f64]` slices with an explicit leading dimension keep the routines independent of
-//! any array crate; [`Square`] is the small owned matrix they share.
+//! Written here, and why:
+//! - the Gram matrix X̃ᵀX̃ of the ridge readout and its prediction ([`gram`]): a plain loop whose
+//!   every entry is a sum over the samples in ascending order, blocked for speed, because the
+//!   products behind nalgebra's and ndarray's `dot` (`matrixmultiply`) are exactly the
+//!   CPU-dependent kernels above. Rust never contracts `a * b + c` into a fused multiply-add on
+//!   its own, and LLVM vectorises only across independent elements there (never a reduction),
+//!   so vectorisation leaves the bits alone;
+//! - the SVD ([`ThinSvd`], [`least_squares`]: one-sided Jacobi), because nalgebra's SVD returns
+//!   wrong singular values when the singular vectors are requested (see [`svd`]).
+//!
+//! [`Square`] is the small owned row-major matrix the ridge readout and the ESN hand over.
 
 pub mod cholesky;
-pub mod eigvals;
+pub mod eigen;
 pub mod gram;
 pub mod svd;
-pub mod sym_eigen;
 
 pub use cholesky::Cholesky;
-pub use eigvals::{eigenvalues, spectral_radius};
+pub use eigen::{eigenvalues, spectral_radius};
 pub use gram::{gram_with_bias, mul_add_bias};
-pub use svd::ThinSvd;
-pub use sym_eigen::SymEigen;
+pub use svd::{least_squares, ThinSvd};
 
 /// An owned, row-major, square matrix.
 #[derive(Debug, Clone, PartialEq)]

@@ -3,8 +3,9 @@
 //!
 //! - W (units × units): `normal` — exactly round(rc_connectivity · units²) entries (at least
 //!   one) at distinct uniformly drawn positions, each N(0, 1); then rescaled by sr / ρ(W), ρ the
-//!   largest |eigenvalue| of the dense copy from all its eigenvalues (Hessenberg QR,
-//!   `crate::linalg::eigvals`, the same bits on every machine) — not estimated by power iteration.
+//!   largest |eigenvalue| of the dense copy from all its eigenvalues (nalgebra's real Schur
+//!   form through `crate::linalg::eigen`, the same bits on every machine) — not estimated by
+//!   power iteration.
 //! - W_in (units × (1 + inputs)): `bernoulli` — column 0 is the bias column (scaled by `bias`),
 //!   columns 1.. the inputs (scaled by `input_scaling`); round(input_connectivity · size)
 //!   entries of each part (at least one) are ±1 with probability ½ each.
