@@ -78,16 +78,17 @@ fn singular_values(m: &Array2<f64>) -> Result<Vec<f64>> {
     // eigenvalues of the c × c Gram matrix AᵀA give the same singular values, √λ, to far better
     // than the 1 % rank threshold; only then is this path taken, so every other model's numbers
     // are the SVD's as before.
-    let mut g = crate::linalg::Square::zeros(c);
+    let mut g = nalgebra::DMatrix::<f64>::zeros(c, c);
     for i in 0..c {
         for j in i..c {
             let v: f64 = (0..r).map(|k| a[k * c + i] * a[k * c + j]).sum();
-            *g.at(i, j) = v;
-            *g.at(j, i) = v;
+            g[(i, j)] = v;
+            g[(j, i)] = v;
         }
     }
-    let eig = crate::linalg::SymEigen::new(&g).ok_or_else(|| Error::numerical("kernel quality SVD", "neither the Jacobi SVD nor the eigenvalues of AᵀA converged"))?;
-    let mut s: Vec<f64> = eig.values.iter().map(|l| l.max(0.0).sqrt()).collect();
+    let eig = nalgebra::SymmetricEigen::try_new(g, f64::EPSILON, 10_000)
+        .ok_or_else(|| Error::numerical("kernel quality SVD", "neither the Jacobi SVD nor the eigenvalues of AᵀA converged"))?;
+    let mut s: Vec<f64> = eig.eigenvalues.iter().map(|l| l.max(0.0).sqrt()).collect();
     s.sort_by(|x, y| y.total_cmp(x));
     Ok(s)
 }
