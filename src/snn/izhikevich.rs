@@ -152,6 +152,15 @@ pub fn step_all_scalar(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &
     any
 }
 
+crate::simd::multiversion! {
+    /// [`step_all`] (or [`step_all_scalar`]) compiled for the level `simd`: the neuron pass alone,
+    /// without the engine's events (what `benches/neuron_step.rs` measures against the full step).
+    pub fn step_all_on(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
+        scalar => step_all_scalar(p, h, v, u, i, s, fired),
+        vector => step_all(p, h, v, u, i, s, fired),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

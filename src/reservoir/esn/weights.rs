@@ -45,7 +45,10 @@ pub fn spectral_radius(a: ArrayView2<f64>) -> Result<f64> {
 }
 
 /// Draws tried before a nilpotent W (ρ = 0, possible for tiny, very sparse reservoirs) is an
-/// error. The redraws continue the same stream, so the result stays a function of the seed.
+/// error. Until 2026-12-24 any error of the spectral radius counted as nilpotent: the hand-written
+/// Hessenberg QR it replaced failed to converge on some sparse reducible draws (e.g. the first
+/// draw of 18 units at `rc_connectivity` 0.115, seed 3, ρ = 1.4946 by Gelfand's formula), and
+/// those reservoirs were silently built from a later draw. The redraws continue the same stream, so the result stays a function of the seed.
 pub const MAX_DRAWS: usize = 100;
 
 /// The recurrent matrix W, rescaled to spectral radius `p.sr`.
@@ -62,9 +65,13 @@ pub fn recurrent(p: &EsnParams, seed: u64) -> Result<Array2<f64>> {
         for (i, j) in positions(&mut rng, n, n, nnz_for(n, n, p.rc_connectivity)) {
             w[[i, j]] = rng.sample(StandardNormal);
         }
+        // Only a nilpotent draw (ρ = 0, the `Param` error of `rescale`) is redrawn; a failure of
+        // the eigenvalue routine is an error, never a reason to take another draw.
         last = rescale(&mut w, p.sr, p.rc_connectivity);
-        if last.is_ok() {
-            return Ok(w);
+        match last {
+            Ok(()) => return Ok(w),
+            Err(Error::Param { .. }) => {}
+            Err(e) => return Err(e),
         }
     }
     last.map(|_| w)
@@ -139,6 +146,59 @@ mod tests {
         assert_eq!(input(&p, 5, 3).column(0), b);
         let esn = |inputs: usize| super::super::Esn::new(&p, inputs, 3).unwrap();
         assert_eq!(esn(5).recurrent(), esn(12).recurrent());
+    }
+
+    /// ρ by Gelfand's formula, ρ = lim ‖Aᵏv‖^(1/k): the mean log growth of a renormalised power
+    /// iteration over steps 10,000–40,000 (0 if the iterate vanishes: a nilpotent matrix).
+    fn gelfand(entries: &[(usize, usize, f64)], n: usize) -> f64 {
+        let mut v = vec![1.0; n];
+        let mut log = 0.0;
+        for k in 0..40_000 {
+            let mut next = vec![0.0; n];
+            for &(i, j, x) in entries {
+                next[i] += x * v[j];
+            }
+            let norm = next.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if norm == 0.0 {
+                return 0.0;
+            }
+            v = next.iter().map(|x| x / norm).collect();
+            if k >= 10_000 {
+                log += norm.ln();
+            }
+        }
+        (log / 30_000.0).exp()
+    }
+
+    #[test]
+    fn spectral_radius_of_sparse_reducible_draws_converges_and_the_first_good_draw_is_kept() {
+        // The ESN's draws at about two entries per row (18 units, rc_connectivity 0.115: 37
+        // entries) are reducible, with nilpotent parts; the Hessenberg QR used before nalgebra's
+        // Schur form failed on some of them (see MAX_DRAWS). Every one of 300 such draws must give
+        // ρ, equal to Gelfand's estimate.
+        let (n, nnz) = (18, nnz_for(18, 18, 0.115));
+        assert_eq!(nnz, 37);
+        for seed in 0..300 {
+            let mut rng = rng_sub(seed, Purpose::Weights, 0);
+            let mut w = Array2::<f64>::zeros((n, n));
+            let mut entries = vec![];
+            for (i, j) in positions(&mut rng, n, n, nnz) {
+                let x: f64 = rng.sample(StandardNormal);
+                w[[i, j]] = x;
+                entries.push((i, j, x));
+            }
+            let rho = spectral_radius(w.view()).unwrap_or_else(|e| panic!("draw of seed {seed}: {e}"));
+            let g = gelfand(&entries, n);
+            assert!((rho - g).abs() <= 2e-3 * g.max(1e-9) || (g == 0.0 && rho < 1e-6), "seed {seed}: ρ {rho}, Gelfand {g}");
+            // A draw that is not nilpotent is the reservoir's W (no redraw): W = draw × sr / ρ.
+            if g > 0.0 {
+                let p = EsnParams { units: n, rc_connectivity: 0.115, sr: 1.0, ..Default::default() };
+                let built = recurrent(&p, seed).unwrap();
+                for &(i, j, x) in &entries {
+                    assert!((built[[i, j]] - x / rho).abs() <= 1e-12 * (x / rho).abs().max(1.0), "seed {seed}: W[{i},{j}]");
+                }
+            }
+        }
     }
 
     #[test]
