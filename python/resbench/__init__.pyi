@@ -157,6 +157,31 @@ class Nvar(Model):
     inputs ``strides`` apart, and their unique monomials of degree ``order``; no random weights."""
     def __new__(cls, seed: int = 1, *, input_dim: int = 12, delay: int = ..., order: int = ..., strides: int = ..., constant: bool = ...) -> Nvar: ...
 
+class Gru(Model):
+    """A GRU of ``hidden`` units trained end to end by truncated BPTT on each trial's training rows
+    (candle, f32, Adam; docs/models.md §8), with the ridge readout on its hidden states. ``run`` and
+    ``start`` step it with the weights it holds (the seed's initial ones); a trial of
+    ``benchmark`` trains it on that trial's training rows first.
+
+    hidden (50), epochs (30), patience (5), lr (0.01), window (10), batch (16), val_frac (0.2),
+    clip (1.0), washout (5).
+    """
+    def __new__(
+        cls,
+        seed: int = 1,
+        *,
+        input_dim: int = 12,
+        hidden: int = ...,
+        epochs: int = ...,
+        patience: int = ...,
+        lr: float = ...,
+        window: int = ...,
+        batch: int = ...,
+        val_frac: float = ...,
+        clip: float = ...,
+        washout: int = ...,
+    ) -> Gru: ...
+
 MODELS: Dict[str, type]
 
 def kinds() -> List[Tuple[str, str, List[Tuple[str, str, str]]]]: ...

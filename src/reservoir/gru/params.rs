@@ -23,11 +23,11 @@ pub struct GruParams {
     /// held-out MSE. Default 0.01; (0, 1].
     pub lr: f64,
     /// T, samples per truncated-BPTT segment (gradients flow back at most T − 1 steps; the
-    /// hidden state itself is carried across segments). Default 25 (1.25 s of 50 ms samples,
-    /// about two trot cycles); 2 ..= 10 000.
+    /// hidden state itself is carried across segments). Default 10 (0.5 s of 50 ms samples);
+    /// 2 ..= 10 000.
     pub window: usize,
     /// B, parallel streams per update: the rows trained on are cut into B contiguous streams,
-    /// stepped side by side. Default 32; 1 ..= 1 024.
+    /// stepped side by side. Default 16; 1 ..= 1 024.
     pub batch: usize,
     /// Fraction of the trial's training rows held out at their end for early stopping and the
     /// learning-rate schedule (never the trial's validation or test rows, which the model does
@@ -37,8 +37,8 @@ pub struct GruParams {
     /// gradients are scaled down to it. Default 1.0; > 0.
     pub clip: f64,
     /// Leading samples after a zero hidden state that neither train the network (the first rows
-    /// of every stream at the start of an epoch) nor the readout (`washout()`). Default 10
-    /// (0.5 s); 0 ..= 10 000, and below `window`.
+    /// of every stream at the start of an epoch) nor the readout (`washout()`). Default 5
+    /// (0.25 s); 0 ..= 10 000, and below `window`.
     pub washout: usize,
 }
 
