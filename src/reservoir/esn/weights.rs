@@ -45,10 +45,9 @@ pub fn spectral_radius(a: ArrayView2<f64>) -> Result<f64> {
 }
 
 /// Draws tried before a nilpotent W (ρ = 0, possible for tiny, very sparse reservoirs) is an
-/// error. Until 2026-12-24 any error of the spectral radius counted as nilpotent: the hand-written
-/// Hessenberg QR it replaced failed to converge on some sparse reducible draws (e.g. the first
-/// draw of 18 units at `rc_connectivity` 0.115, seed 3, ρ = 1.4946 by Gelfand's formula), and
-/// those reservoirs were silently built from a later draw. The redraws continue the same stream, so the result stays a function of the seed.
+/// error. The redraws continue the same stream, so the result stays a function of the seed. Only
+/// nilpotency is redrawn: an error of the eigenvalue routine is returned (once it was taken for
+/// nilpotency, see docs/reproducibility.md, "When the committed numbers last changed").
 pub const MAX_DRAWS: usize = 100;
 
 /// The recurrent matrix W, rescaled to spectral radius `p.sr`.
@@ -65,8 +64,7 @@ pub fn recurrent(p: &EsnParams, seed: u64) -> Result<Array2<f64>> {
         for (i, j) in positions(&mut rng, n, n, nnz_for(n, n, p.rc_connectivity)) {
             w[[i, j]] = rng.sample(StandardNormal);
         }
-        // Only a nilpotent draw (ρ = 0, the `Param` error of `rescale`) is redrawn; a failure of
-        // the eigenvalue routine is an error, never a reason to take another draw.
+        // `rescale`'s only `Param` error is a nilpotent draw: redraw; any other error is returned.
         last = rescale(&mut w, p.sr, p.rc_connectivity);
         match last {
             Ok(()) => return Ok(w),
@@ -174,8 +172,8 @@ mod tests {
     fn spectral_radius_of_sparse_reducible_draws_converges_and_the_first_good_draw_is_kept() {
         // The ESN's draws at about two entries per row (18 units, rc_connectivity 0.115: 37
         // entries) are reducible, with nilpotent parts; the Hessenberg QR used before nalgebra's
-        // Schur form failed on some of them (see MAX_DRAWS). Every one of 300 such draws must give
-        // ρ, equal to Gelfand's estimate.
+        // Schur form returned an error on some of them (the draw of seed 3 among these). Every one
+        // of 300 such draws must give ρ, equal to Gelfand's estimate.
         let (n, nnz) = (18, nnz_for(18, 18, 0.115));
         assert_eq!(nnz, 37);
         for seed in 0..300 {
