@@ -36,8 +36,8 @@ fn the_fixture_is_the_default_liquid_of_seed_1() {
     let m = Lif::new(LifParams::default(), 1).unwrap();
     let net = m.network();
     assert_eq!(net.inh, case.net.inh);
-    assert_eq!(net.syn.len(), case.net.syn.len());
-    assert!(net.syn.iter().zip(&case.net.syn).all(|(a, b)| a == b));
+    assert_eq!(net.synapses().len(), case.net.synapses().len());
+    assert!(net.synapses().iter().zip(case.net.synapses()).all(|(a, b)| a == b));
     assert_eq!(net.currents, case.net.currents);
     assert_eq!(net.v_init.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), case.net.v_init.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
 }

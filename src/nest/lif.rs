@@ -29,11 +29,11 @@ use serde::Deserialize;
 
 use crate::atomic_file;
 use crate::error::{Error, Result};
-use crate::reservoir::lif::build::LifNet;
-use crate::reservoir::lif::engine::Engine;
-use crate::simd::Simd;
-use crate::reservoir::lif::neuron::{Consts, Propagators};
+use crate::reservoir::lif::build::{Column, LifNet};
 use crate::reservoir::lif::spikes::SpikeInput;
+use crate::simd::Simd;
+use crate::snn::engine::Engine;
+use crate::snn::iaf_psc_exp::{Consts, Propagators};
 use crate::reservoir::lif::{generators, Lif, LifParams};
 use crate::reservoir::check_inputs;
 use crate::snn::current_input::CurrentInput;
@@ -66,7 +66,7 @@ pub fn export(lif: &Lif, inputs: ArrayView2<f64>, dir: &Path) -> Result<(u64, us
     atomic_file::write(&dir.join("neurons.csv"), s.as_bytes())?;
     let mut c = String::from("pre,post,weight,delay_ms,U,u,x,y,tau_psc,tau_fac,tau_rec\n");
     for j in 0..net.n {
-        for t in &net.syn[net.out(j)] {
+        for t in &net.synapses()[net.out(j)] {
             let _ = writeln!(c, "{j},{},{},{},{},{},{},{},{},{},{}", t.target, f(t.w), f(t.delay as f64 * H), f(t.big_u), f(t.u), f(t.x), f(t.y), f(t.tau_psc), f(t.tau_fac), f(t.tau_rec));
         }
     }
@@ -116,7 +116,7 @@ pub fn export(lif: &Lif, inputs: ArrayView2<f64>, dir: &Path) -> Result<(u64, us
     });
     let text = serde_json::to_string_pretty(&meta).map_err(|e| Error::data(dir, e.to_string()))?;
     atomic_file::write(&dir.join("meta.json"), text.as_bytes())?;
-    Ok((n_steps, net.syn.len()))
+    Ok((n_steps, net.synapses().len()))
 }
 
 /// Whether `dir` holds a `lif` directory (its meta.json says `"kind": "lif"`).
@@ -202,7 +202,6 @@ impl LifCase {
         let n = inh.len();
         let cp = dir.join("connections.csv");
         let rows = table(&cp, &CONN, &[])?.all::<Conn>()?;
-        let mut off = vec![0u32];
         let mut syn = Vec::with_capacity(rows.len());
         let mut pre_last = 0usize;
         for (r, c) in rows {
@@ -210,11 +209,8 @@ impl LifCase {
             if pre < pre_last || pre >= n || post as usize >= n {
                 return Err(cell(&cp, r, "pre", format!("{pre} → {post}: rows grouped by ascending pre, indices < {n}")));
             }
-            while off.len() <= pre {
-                off.push(syn.len() as u32);
-            }
             pre_last = pre;
-            syn.push(Tsodyks {
+            syn.push((pre as u32, Tsodyks {
                 target: post,
                 delay: delay_steps(c.delay_ms).max(1) as u32,
                 w: c.weight,
@@ -226,10 +222,7 @@ impl LifCase {
                 x: c.x,
                 y: c.y,
                 t_last: 0.0,
-            });
-        }
-        while off.len() <= n {
-            off.push(syn.len() as u32);
+            }));
         }
         let up = dir.join("currents.csv");
         let currents: Vec<CurrentConn> = table(&up, &["gen", "target", "weight", "delay_ms"], &[])?
@@ -241,16 +234,14 @@ impl LifCase {
         let n_pat = x.len();
         let n_in = x.first().map_or(0, Vec::len);
         let inputs = Array2::from_shape_vec((n_pat, n_in), x.into_iter().flatten().collect()).map_err(|e| Error::data(dir.join("input.csv"), e.to_string()))?;
-        let delays = syn.iter().map(|s| s.delay as u64).chain(currents.iter().map(|c| c.delay as u64));
-        let (min_delay, max_delay) = delays.fold((u64::MAX, 1u64), |(lo, hi), d| (lo.min(d), hi.max(d)));
         let pos = (0..n).map(|i| crate::reservoir::lif::build::position(&params, i)).collect();
         let spike_input = match meta.text("input") {
             None | Some("current") => false,
             Some("poisson") => true,
             Some(o) => return Err(meta.error(format!("`input` is `{o}`, expected `current` or `poisson`"))),
         };
-        let spikes = if spike_input { input_spikes(&dir.join("input_spikes.csv"), &currents, n_in)? } else { SpikeInput::none() };
-        let net = LifNet { n, inh, pos, prop, consts, v_init, off, syn, currents, spike_input, n_in, min_delay: min_delay.min(max_delay), max_delay };
+        let spikes = if spike_input { input_spikes(&dir.join("input_spikes.csv"), n_in)? } else { SpikeInput::none() };
+        let net = LifNet::assemble(Column { inh, pos, prop, consts, v_init, syn, currents, spike_input, n_in }).map_err(|e| Error::data(&cp, format!("the column of connections.csv and currents.csv: {e}")))?;
         Ok(LifCase {
             dir: dir.to_path_buf(),
             net,
@@ -268,20 +259,15 @@ impl LifCase {
 
     /// Run and compare with NEST's outputs in the directory.
     pub fn check(&self) -> Result<Report> {
-        let last_slice = last_slice_start(self.n_steps, self.net.min_delay);
-        let gens;
-        let currents = if self.net.spike_input {
-            CurrentInput::new(&[], &[])
-        } else {
-            gens = generators(self.inputs.view(), self.net.n_in, self.onset, self.interval)?;
-            CurrentInput::new(&self.net.currents, &gens)
-        };
-        let mut engine = Engine::new(&self.net, currents, last_slice, Simd::chosen()?).with_spikes(self.spikes.clone());
+        let last_slice = last_slice_start(self.n_steps, self.net.min_delay());
+        let gens = if self.net.spike_input { vec![] } else { generators(self.inputs.view(), self.net.n_in, self.onset, self.interval)? };
+        let mut spikes = self.spikes.clone();
+        let mut engine = Engine::new(&self.net.net, CurrentInput::new(&self.net.net.currents, &gens), &mut spikes, Simd::chosen()?, last_slice);
         let all: Vec<usize> = (0..self.net.n).collect();
         let n_pat = self.inputs.nrows();
         let state = LiquidState::new(&all, self.net.n, self.first, self.interval, n_pat, self.window, self.tau);
         let mut obs = (state, Trace::new(self.net.n, ms_to_steps(self.vm_ms) as u64, false));
-        engine.advance(self.n_steps, &mut obs);
+        engine.advance(self.n_steps, &mut spikes, &mut obs)?;
         let (state, rec) = obs;
         let mut rep = Report::new(Wording { vm: "V_m", vm_file: "vm.csv", ..Wording::default() });
         rep.spikes(fixture::spikes(&self.dir.join("spikes.csv"))?, rec.spikes.clone());
@@ -306,9 +292,9 @@ impl LifCase {
     }
 }
 
-/// The input spike times of `input_spikes.csv` (gen, stamp) as the engine's spike input through
-/// `currents` (the generators' synapses).
-fn input_spikes(path: &Path, currents: &[CurrentConn], n_in: usize) -> Result<SpikeInput> {
+/// The input spike times of `input_spikes.csv` (gen, stamp) as the engine's spike trains (one per
+/// generator, through its synapses in `currents.csv`).
+fn input_spikes(path: &Path, n_in: usize) -> Result<SpikeInput> {
     let mut by_gen: Vec<Vec<u64>> = vec![Vec::new(); n_in];
     for (r, (g, s)) in table(path, &["gen", "stamp"], &[])?.all::<(usize, u64)>()? {
         let q = by_gen.get_mut(g).ok_or_else(|| cell(path, r, "gen", format!("{g}, expected an input channel < {n_in}")))?;
@@ -317,7 +303,7 @@ fn input_spikes(path: &Path, currents: &[CurrentConn], n_in: usize) -> Result<Sp
         }
         q.push(s - 1);
     }
-    let mut spikes = SpikeInput::new(currents, n_in, 0);
+    let mut spikes = SpikeInput::new(n_in, 0);
     for (g, q) in by_gen.iter().enumerate() {
         for &m in q {
             spikes.push(g, m);

@@ -1,12 +1,31 @@
-//! The dynamic state of one run and its step loop ([`super::sim`] describes the steps), which can
-//! be advanced in pieces: [`Engine::advance`] runs steps `now .. until` and stops, keeping every
-//! buffer, so a run cut into pieces performs exactly the operations of the uncut run. This is
-//! what the streaming LSM uses (a few hundred steps per input sample, with the currents of the
-//! sample fed in between, [`CurrentInput::feed`]); [`super::sim::simulate`] is one `advance`.
+//! The one spiking engine: the dynamic state of a run of a [`Network`] of any neuron
+//! [`Model`] and NEST's update cycle (docs/nest-semantics.md §1.10), which can be advanced in
+//! pieces: [`Engine::advance`] runs steps `now .. until` and stops, keeping every buffer, so a
+//! run cut into pieces performs exactly the operations of the uncut run (streaming, forks).
+//! [`super::sim::simulate`] is one `advance`.
 //!
-//! All buffers are allocated in [`Engine::new`]; the loop allocates nothing (the external event
-//! queue, [`EventQueue`], has one entry per train; the spike ring's event lists keep their
-//! capacity, so after the first slot cycles they stop growing).
+//! Per step m:
+//! 1. the step current generators' changes due in step m are applied (event-driven,
+//!    [`CurrentInput`]: the current a neuron uses changes only in the steps s_j + D);
+//! 2. every external train event emitted in step m (multiplicity n), trains in ascending index
+//!    order, each into its connections in their order, adds w·n into slot m + d of the target's
+//!    receptor `M::receptor(w)`: a device has no proxies, so NEST delivers its events at once,
+//!    while it updates;
+//! 3. every neuron takes the model's update with the spike slots m of its receptors and the
+//!    current stored in step m − 1; the observer sees every spike (stamp m + 1);
+//! 4. at the end of each `min_delay` slice (steps [s·md, (s+1)·md)), the neurons' spikes of the
+//!    slice are delivered, as NEST's spike register delivers them: in step order, each step's
+//!    neurons in index order, each through its static synapses (w into slot m + d) and then its
+//!    tsodyks synapses in CSR order (§1.6 update at the stamp time, w·Δy into slot m + d), into
+//!    receptor `M::receptor(w)`. Every delay is at least one slice, so no slot is read before
+//!    it is complete; but a slot can receive device events of a slice before the neurons'
+//!    spikes of the same slice, and with three or more terms that order changes the double
+//!    (§3.2). Spikes of steps ≥ `deliver_before` (the last slice of a whole run) are not
+//!    delivered: NEST never reaches their synapses, so only the final tsodyks state notices.
+//!
+//! All buffers are allocated in [`Engine::new`]; the loop allocates nothing once the spike
+//! ring's event lists and the slice list have reached their working capacity (in a step without
+//! an external event or a current change each of those costs one compare).
 //!
 //! The loop is compiled once per [`Simd`] level (scalar: the neuron pass one neuron at a time;
 //! baseline; AVX2; AVX-512F) and the engine's level picks one. Only the vector width differs: no
@@ -15,26 +34,27 @@
 use super::current_input::CurrentInput;
 use super::event_queue::EventQueue;
 use super::fired::push_fired;
-use super::izhikevich;
+use super::izhikevich::Izhikevich;
+use super::model::{Arrays, Model};
 use super::network::Network;
 use super::poisson::Trains;
 use super::ring::EventRing;
 use super::sim::{Observer, Outcome, Stats};
-use super::time::{stamp_ms, H};
+use super::time::stamp_ms;
 use super::tsodyks::{Factors, Tsodyks};
 use crate::error::{Error, Result};
 use crate::simd::Simd;
 
-/// A run in progress: the neuron arrays ([`izhikevich`]) and the rest of the run's state
-/// ([`Part`]). Neuron arrays are padded to a multiple of [`izhikevich::LANES`] with idle
-/// neurons (no input, never read, never delivered).
+/// A run in progress: the neuron arrays of the model and the rest of the run's state ([`Part`]).
+/// Neuron arrays are padded to a multiple of `M::LANES` with idle neurons (no input, never
+/// fire, never read).
 #[derive(Debug, Clone)]
-pub struct Engine<'a> {
-    part: Part<'a>,
+pub struct Engine<'a, M: Model = Izhikevich> {
+    part: Part<'a, M>,
     pub(super) simd: Simd,
-    v: Vec<f64>,
-    u: Vec<f64>,
+    arrays: M::Arrays,
     cur: Vec<f64>,
+    /// Spike input of the present step, receptor after receptor (stride = padded neurons).
     s_in: Vec<f64>,
     spk: Vec<u8>,
     /// The next step to simulate.
@@ -42,50 +62,76 @@ pub struct Engine<'a> {
 }
 
 /// Everything of a run but its neuron arrays: the events into the neurons (generator currents,
-/// external trains, the spike ring) and out of them (spike scan, static and tsodyks
-/// deliveries), with the counts. The single loop ([`Engine`]) and the batch of many networks
-/// ([`super::batch`], whose neuron arrays are interleaved) both drive it through
-/// [`Part::inputs`] and [`Part::outputs`], the one place each half of the step is written.
+/// external trains, the spike rings) and out of them (spike scan, the slice's deliveries), with
+/// the counts. The single loop ([`Engine`]) and the batch of many networks ([`super::batch`],
+/// whose neuron arrays are concatenated) both drive it through [`Part::inputs`],
+/// [`Part::outputs`] and [`Part::end_step`], the one place each part of the step is written.
 #[derive(Debug, Clone)]
-pub(super) struct Part<'a> {
-    pub(super) net: &'a Network,
+pub(super) struct Part<'a, M: Model> {
+    pub(super) net: &'a Network<M>,
     fired: Vec<u32>,
-    spike_ring: EventRing,
+    /// One ring per receptor.
+    rings: Vec<EventRing>,
     tso: Vec<Tsodyks>,
     currents: CurrentInput<'a>,
     /// The next event of every external train, and the trains due in the present step.
     ext_queue: EventQueue,
+    /// Whether train k has an event in `ext_queue` (false: it had none when last pulled).
+    queued: Vec<bool>,
     due: Vec<u32>,
     mult: Vec<u32>,
-    /// Spikes of steps ≥ this are not delivered (NEST's last slice, see [`super::sim`]).
+    /// The neurons' spikes of the present slice, (neuron, step), delivered at its end.
+    slice: Vec<(u32, u64)>,
+    md: u64,
+    /// The first step of the next slice.
+    slice_end: u64,
+    /// Spikes of steps ≥ this are not delivered (NEST's last slice).
     deliver_before: u64,
     st: Stats,
 }
 
-impl<'a> Part<'a> {
+impl<'a, M: Model> Part<'a, M> {
     /// The state of a run of `net` before its first step, pulling the first event of every
     /// external train from `trains`.
-    pub(super) fn new<T: Trains>(net: &'a Network, currents: CurrentInput<'a>, trains: &mut T, deliver_before: u64) -> Self {
-        let mut ext_queue = EventQueue::new(net.ext.len());
-        let mut mult = vec![0u32; net.ext.len()];
-        for (k, m) in mult.iter_mut().enumerate() {
-            if let Some((s, n)) = trains.next_event(k) {
-                *m = n;
-                ext_queue.push(s, k as u32);
-            }
-        }
-        Part {
+    pub(super) fn new<T: Trains>(net: &'a Network<M>, currents: CurrentInput<'a>, trains: &mut T, deliver_before: u64) -> Self {
+        let k = net.trains();
+        let md = net.min_delay.max(1);
+        let mut p = Part {
             net,
             fired: Vec::with_capacity(net.n),
-            spike_ring: EventRing::new(net.max_delay),
+            rings: (0..M::RECEPTORS).map(|_| EventRing::new(net.max_delay)).collect(),
             tso: net.tsodyks.clone(),
             currents,
-            ext_queue,
-            due: Vec::with_capacity(net.ext.len()),
-            mult,
+            ext_queue: EventQueue::new(k),
+            queued: vec![false; k],
+            due: Vec::with_capacity(k),
+            mult: vec![0u32; k],
+            slice: Vec::with_capacity(net.n * md.min(64) as usize),
+            md,
+            slice_end: md,
             deliver_before,
             st: Stats::default(),
+        };
+        p.pull(trains, 0).expect("no event lies before step 0");
+        p
+    }
+
+    /// Pull the next event of every train that has none queued (trains that had ended, or a
+    /// streamed source that has been fed since); an event before step `now` is an error.
+    fn pull<T: Trains>(&mut self, trains: &mut T, now: u64) -> Result<()> {
+        for k in 0..self.queued.len() {
+            if !self.queued[k] {
+                if let Some((s, n)) = trains.next_event(k) {
+                    if s < now {
+                        return Err(Error::param("external train", s, &format!("events at or after the engine's step {now}")));
+                    }
+                    self.mult[k] = n;
+                    self.ext_queue.push(s, k as u32);
+                    self.queued[k] = true;
+                }
+            }
         }
+        Ok(())
     }
 
     /// Counts after `m` steps.
@@ -104,97 +150,120 @@ impl<'a> Part<'a> {
     }
 
     /// Steps 1–2 of step `m` and the spike input of the neuron update: generator currents into
-    /// `cur`, external train events into the spike ring, the ring's slot m into `s_in` (the
-    /// network's neurons, padding included).
+    /// `cur`, external train events into the spike rings, each ring's slot m into `s_in`
+    /// (receptor r of neuron i at `s_in[r·stride + i]`, this network's neurons).
     #[inline(always)]
-    pub(super) fn inputs<T: Trains>(&mut self, m: u64, trains: &mut T, cur: &mut [f64], s_in: &mut [f64]) -> Result<()> {
-        let Part { net, spike_ring, currents, ext_queue, due, mult, st, .. } = self;
-        let net: &Network = net;
-        // 1. step current generators (§1.3), event-driven: I changes only at amplitude changes
+    pub(super) fn inputs<T: Trains>(&mut self, m: u64, trains: &mut T, cur: &mut [f64], s_in: &mut [f64], stride: usize) -> Result<()> {
+        let Part { net, rings, currents, ext_queue, queued, due, mult, st, .. } = self;
+        let net: &Network<M> = net;
         if m == currents.next() {
             currents.apply(m, cur);
         }
-        // 2. external trains (§1.5), in ascending train order
         if m == ext_queue.next() {
             ext_queue.take(m, due);
             for &k in due.iter() {
                 let k = k as usize;
-                let x = net.ext[k];
-                spike_ring.add(m + x.delay as u64, x.target as usize, x.w * mult[k] as f64);
-                st.spike_events += 1;
-                if let Some((s2, m2)) = trains.next_event(k) {
-                    if s2 <= m {
-                        return Err(Error::param("external train", s2, "strictly increasing emission steps"));
+                let n = mult[k] as f64;
+                let conns = net.train_conns(k);
+                for x in conns {
+                    rings[M::receptor(x.w)].add(m + x.delay as u64, x.target as usize, x.w * n);
+                }
+                st.spike_events += conns.len() as u64;
+                match trains.next_event(k) {
+                    Some((s2, _)) if s2 <= m => return Err(Error::param("external train", s2, "strictly increasing emission steps")),
+                    Some((s2, m2)) => {
+                        mult[k] = m2;
+                        ext_queue.push(s2, k as u32);
                     }
-                    mult[k] = m2;
-                    ext_queue.push(s2, k as u32);
+                    None => queued[k] = false,
                 }
             }
         }
-        spike_ring.drain_into(m, s_in);
+        for (r, ring) in rings.iter_mut().enumerate() {
+            ring.drain_into(m, &mut s_in[r * stride..]);
+        }
         Ok(())
     }
 
     /// After the neuron update of step `m`: the scan of the (rare) spike flags `spk` (this
-    /// network's, padding included, [`push_fired`]), then step 4, the deliveries.
+    /// network's, padding included, [`push_fired`]); the observer sees each spike and the
+    /// delivered ones join the slice.
     #[inline(always)]
     pub(super) fn outputs<O: Observer>(&mut self, m: u64, spk: &[u8], obs: &mut O) {
-        let Part { net, fired, spike_ring, tso, deliver_before, st, .. } = self;
-        let net: &Network = net;
-        let n = net.n;
-        push_fired(spk, n, fired);
-        // 4. deliveries (§1.4, §1.6)
-        if !fired.is_empty() {
-            let stamp = m + 1;
-            let deliver = m < *deliver_before;
-            let t = stamp_ms(stamp);
-            for &j in fired.iter() {
-                let j = j as usize;
-                obs.spike(j, stamp);
-                if !deliver {
-                    continue;
-                }
-                for s in net.static_out(j) {
-                    spike_ring.add(m + s.delay as u64, s.target as usize, s.w);
-                }
-                let r = net.tsodyks_range(j);
-                st.spike_events += (net.static_out(j).len() + r.len()) as u64;
-                // Consecutive synapses with the same Δ (bits) and time constants share the
-                // factors (identical inputs of the same pure functions: same bits).
-                let mut memo: Option<(u64, Tsodyks, Factors)> = None;
-                for syn in &mut tso[r] {
-                    let h = t - syn.t_last;
-                    let f = match memo {
-                        Some((hb, ref proto, f)) if hb == h.to_bits() && proto.same_taus(syn) => f,
-                        _ => {
-                            let f = syn.factors(h);
-                            memo = Some((h.to_bits(), *syn, f));
-                            f
-                        }
-                    };
-                    let w = syn.on_spike_with(t, &f);
-                    spike_ring.add(m + syn.delay as u64, syn.target as usize, w);
-                }
-            }
-            st.spikes += fired.len() as u64;
-            fired.clear();
+        let Part { net, fired, slice, deliver_before, st, .. } = self;
+        push_fired(spk, net.n, fired);
+        if fired.is_empty() {
+            return;
         }
+        let stamp = m + 1;
+        let deliver = m < *deliver_before;
+        for &j in fired.iter() {
+            obs.spike(j as usize, stamp);
+            if deliver {
+                slice.push((j, m));
+            }
+        }
+        st.spikes += fired.len() as u64;
+        fired.clear();
+    }
+
+    /// End of step `m`: at the end of a slice, step 4, its deliveries.
+    #[inline(always)]
+    pub(super) fn end_step(&mut self, m: u64) {
+        if m + 1 == self.slice_end {
+            self.slice_end += self.md;
+            if !self.slice.is_empty() {
+                self.deliver_slice();
+            }
+        }
+    }
+
+    /// Step 4 (see the module documentation).
+    #[inline(never)]
+    fn deliver_slice(&mut self) {
+        let Part { net, rings, tso, slice, st, .. } = self;
+        let net: &Network<M> = net;
+        for &(j, m) in slice.iter() {
+            let j = j as usize;
+            let t = stamp_ms(m + 1);
+            for s in net.static_out(j) {
+                rings[M::receptor(s.w)].add(m + s.delay as u64, s.target as usize, s.w);
+            }
+            let r = net.tsodyks_range(j);
+            st.spike_events += (net.static_out(j).len() + r.len()) as u64;
+            // Consecutive synapses with the same Δ (bits) and time constants share the factors
+            // (identical inputs of the same pure functions: same bits).
+            let mut memo: Option<(u64, Tsodyks, Factors)> = None;
+            for syn in &mut tso[r] {
+                let h = t - syn.t_last;
+                let f = match memo {
+                    Some((hb, ref proto, f)) if hb == h.to_bits() && proto.same_taus(syn) => f,
+                    _ => {
+                        let f = syn.factors(h);
+                        memo = Some((h.to_bits(), *syn, f));
+                        f
+                    }
+                };
+                let w = syn.on_spike_with(t, &f);
+                rings[M::receptor(w)].add(m + syn.delay as u64, syn.target as usize, w);
+            }
+        }
+        slice.clear();
     }
 }
 
-impl<'a> Engine<'a> {
+impl<'a, M: Model> Engine<'a, M> {
     /// A run of `net` from its initial state with the current inputs `currents`, pulling the
     /// first event of every external train from `trains`. Spikes of steps ≥ `deliver_before` are
     /// not delivered (`u64::MAX`: all are).
-    pub fn new<T: Trains>(net: &'a Network, currents: CurrentInput<'a>, trains: &mut T, simd: Simd, deliver_before: u64) -> Self {
-        let n_pad = net.n.next_multiple_of(izhikevich::LANES);
+    pub fn new<T: Trains>(net: &'a Network<M>, currents: CurrentInput<'a>, trains: &mut T, simd: Simd, deliver_before: u64) -> Self {
+        let n_pad = net.padded_len();
         Engine {
             part: Part::new(net, currents, trains, deliver_before),
             simd,
-            v: vec![net.izh.v_init; n_pad],
-            u: vec![net.u_init.value(); n_pad],
+            arrays: net.model.padded(&net.init, n_pad),
             cur: vec![0.0; n_pad],
-            s_in: vec![0.0; n_pad],
+            s_in: vec![0.0; M::RECEPTORS * n_pad],
             spk: vec![0u8; n_pad],
             m: 0,
         }
@@ -208,6 +277,22 @@ impl<'a> Engine<'a> {
     /// The current inputs, to feed changes between two [`Engine::advance`] calls.
     pub fn currents_mut(&mut self) -> &mut CurrentInput<'a> {
         &mut self.part.currents
+    }
+
+    /// After a streamed train source was fed between two [`Engine::advance`] calls: pull the
+    /// next event of every train that had none (its events must not lie before [`Engine::now`]).
+    pub fn refill<T: Trains>(&mut self, trains: &mut T) -> Result<()> {
+        self.part.pull(trains, self.m)
+    }
+
+    /// The neuron arrays now (padding included).
+    pub fn arrays(&self) -> &M::Arrays {
+        &self.arrays
+    }
+
+    /// The tsodyks synapse states now (CSR order).
+    pub fn synapses(&self) -> &[Tsodyks] {
+        &self.part.tso
     }
 
     /// Counts so far.
@@ -228,42 +313,38 @@ impl<'a> Engine<'a> {
 
 crate::simd::multiversion! {
     /// [`advance_body`] compiled for the level `simd`.
-    fn advance_on<T: Trains, O: Observer>(e: &mut Engine, until: u64, trains: &mut T, obs: &mut O) -> Result<()> {
-        scalar => advance_body::<T, O, true>(e, until, trains, obs),
-        vector => advance_body::<T, O, false>(e, until, trains, obs),
+    fn advance_on<M: Model, T: Trains, O: Observer>(e: &mut Engine<M>, until: u64, trains: &mut T, obs: &mut O) -> Result<()> {
+        scalar => advance_body::<M, T, O, true>(e, until, trains, obs),
+        vector => advance_body::<M, T, O, false>(e, until, trains, obs),
     }
 }
 
-/// The step loop (see [`super::sim`]); `SCALAR` runs the neuron pass one neuron at a time.
+/// The step loop; `SCALAR` runs the neuron pass one neuron at a time.
 #[inline(always)]
-fn advance_body<T: Trains, O: Observer, const SCALAR: bool>(e: &mut Engine, until: u64, trains: &mut T, obs: &mut O) -> Result<()> {
+fn advance_body<M: Model, T: Trains, O: Observer, const SCALAR: bool>(e: &mut Engine<M>, until: u64, trains: &mut T, obs: &mut O) -> Result<()> {
     for m in e.m..until {
-        step_body::<T, O, SCALAR>(e, m, trains, obs)?;
+        step_body::<M, T, O, SCALAR>(e, m, trains, obs)?;
     }
     e.m = until.max(e.m);
     Ok(())
 }
 
-/// Step `m` of one run (steps 1–4 of [`super::sim`]). On an error `e.m` is set to `m`.
+/// Step `m` of one run. On an error `e.m` is set to `m`.
 #[inline(always)]
-fn step_body<T: Trains, O: Observer, const SCALAR: bool>(e: &mut Engine, m: u64, trains: &mut T, obs: &mut O) -> Result<()> {
-    let Engine { part, v, u, cur, s_in, spk, m: now, .. } = e;
-    if let Err(err) = part.inputs(m, trains, cur, s_in) {
+fn step_body<M: Model, T: Trains, O: Observer, const SCALAR: bool>(e: &mut Engine<M>, m: u64, trains: &mut T, obs: &mut O) -> Result<()> {
+    let Engine { part, arrays, cur, s_in, spk, m: now, .. } = e;
+    let stride = spk.len();
+    if let Err(err) = part.inputs(m, trains, cur, s_in, stride) {
         *now = m;
         return Err(err);
     }
-    let p = part.net.izh;
-    // 3. neurons (§1.2)
-    let any = if SCALAR {
-        izhikevich::step_all_scalar(&p, H, v, u, cur, s_in, spk)
-    } else {
-        izhikevich::step_all(&p, H, v, u, cur, s_in, spk)
-    };
-    if any {
+    if part.net.model.update::<SCALAR>(arrays, 0, stride, cur, s_in, stride, spk) {
         part.outputs(m, spk, obs);
     }
+    part.end_step(m);
     if O::WANTS_STEP {
         let n = part.net.n;
+        let (v, u) = arrays.observed();
         obs.step_end(m, &v[..n], &u[..n]);
     }
     Ok(())

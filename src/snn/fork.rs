@@ -13,6 +13,7 @@ use rayon::prelude::*;
 
 use super::current_input::{first_divergence, CurrentInput};
 use super::engine::Engine;
+use super::model::Model;
 use super::network::{CurrentConn, Network};
 use super::poisson::Trains;
 use super::sim::{start, Observer, Outcome};
@@ -21,9 +22,8 @@ use crate::error::{Error, Result};
 use crate::simd::Simd;
 
 /// A spiking engine that runs in pieces with exactly the operations of the uncut run, and whose
-/// input currents can be switched between two pieces: the Izhikevich [`Engine`] (carrying its
-/// noise trains and observer) and the `maass` liquid's (carrying its observer). `C` is what a
-/// run carries besides the engine.
+/// input currents can be switched between two pieces: the [`Engine`] of any model, carrying its
+/// trains and observer. `C` is what a run carries besides the engine.
 pub trait Resumable<'a, C>: Clone + Send + Sync {
     /// Simulate steps `now() .. until`.
     fn advance_to(&mut self, until: u64, carry: &mut C) -> Result<()>;
@@ -31,8 +31,9 @@ pub trait Resumable<'a, C>: Clone + Send + Sync {
     fn currents(&mut self) -> &mut CurrentInput<'a>;
 }
 
-impl<'a, T, O> Resumable<'a, (T, O)> for Engine<'a>
+impl<'a, M, T, O> Resumable<'a, (T, O)> for Engine<'a, M>
 where
+    M: Model,
     T: Trains + Clone + Send + Sync,
     O: Observer + Clone + Send + Sync,
 {
@@ -82,8 +83,9 @@ where
 /// Simulate `n_steps` of `net` once per generator list of `gens`, each from the same initial
 /// state, noise trains `trains` and observer `obs`; the runs' outcomes and observers in list
 /// order. The suffixes after the shared prefix run in parallel.
-pub fn simulate_forked<T, O>(simd: Simd, net: &Network, n_steps: u64, gens: &[Vec<StepCurrent>], trains: &T, obs: &O) -> Result<Vec<(Outcome, O)>>
+pub fn simulate_forked<M, T, O>(simd: Simd, net: &Network<M>, n_steps: u64, gens: &[Vec<StepCurrent>], trains: &T, obs: &O) -> Result<Vec<(Outcome, O)>>
 where
+    M: Model,
     T: Trains + Clone + Send + Sync,
     O: Observer + Clone + Send + Sync,
 {

@@ -161,6 +161,75 @@ crate::simd::multiversion! {
     }
 }
 
+/// The `izhikevich` model on the engine ([`super::model`]): the parameters, uniform over the
+/// population, and the initial-U convention. One receptor (a spike's weight is a jump in mV).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Izhikevich {
+    /// Neuron parameters.
+    pub p: IzhParams,
+    /// Initial U_m convention.
+    pub u_init: UInit,
+}
+
+/// V_m and U_m of every neuron (mV).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct IzhArrays {
+    /// V_m (mV).
+    pub v: Vec<f64>,
+    /// U_m (mV).
+    pub u: Vec<f64>,
+}
+
+impl Izhikevich {
+    /// `n` neurons in the initial state (V_m(0) = `v_init`, U_m(0) by `u_init`).
+    pub fn arrays(&self, n: usize) -> IzhArrays {
+        IzhArrays { v: vec![self.p.v_init; n], u: vec![self.u_init.value(); n] }
+    }
+}
+
+impl super::model::Arrays for IzhArrays {
+    fn len(&self) -> usize {
+        self.v.len()
+    }
+    fn append(&mut self, other: &Self) {
+        self.v.extend_from_slice(&other.v);
+        self.u.extend_from_slice(&other.u);
+    }
+    fn observed(&self) -> (&[f64], &[f64]) {
+        (&self.v, &self.u)
+    }
+}
+
+impl super::model::Model for Izhikevich {
+    type Arrays = IzhArrays;
+    const RECEPTORS: usize = 1;
+    const LANES: usize = LANES;
+    #[inline(always)]
+    fn receptor(_w: f64) -> usize {
+        0
+    }
+    fn same_update(&self, other: &Self) -> bool {
+        let f = |p: &IzhParams| [p.a, p.b, p.c, p.d, p.v_th, p.i_e, p.v_min].map(f64::to_bits);
+        f(&self.p) == f(&other.p)
+    }
+    /// Idle neurons: the initial state, no input (they settle at rest and never fire).
+    fn padded(&self, a: &IzhArrays, n: usize) -> IzhArrays {
+        let mut out = a.clone();
+        out.v.resize(n.max(a.v.len()), self.p.v_init);
+        out.u.resize(n.max(a.u.len()), self.u_init.value());
+        out
+    }
+    #[inline(always)]
+    fn update<const SCALAR: bool>(&self, a: &mut IzhArrays, lo: usize, hi: usize, cur: &[f64], s_in: &mut [f64], _stride: usize, fired: &mut [u8]) -> bool {
+        let (v, u, i, s, f) = (&mut a.v[lo..hi], &mut a.u[lo..hi], &cur[lo..hi], &mut s_in[lo..hi], &mut fired[lo..hi]);
+        if SCALAR {
+            step_all_scalar(&self.p, super::time::H, v, u, i, s, f)
+        } else {
+            step_all(&self.p, super::time::H, v, u, i, s, f)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,12 +1,14 @@
-//! The built network (immutable, `Send + Sync`): neurons (one izhikevich parameter set), flat CSR
-//! lists of outgoing static and tsodyks synapses per presynaptic neuron, current connections from
-//! step current generators, and external (Poisson or replayed) spike connections. Dynamic state
-//! lives in [`super::sim`].
+//! The built network (immutable, `Send + Sync`): a population of one neuron model (its shared
+//! constants and initial per-neuron arrays, [`super::model`]), flat CSR lists of outgoing static
+//! and tsodyks synapses per presynaptic neuron, current connections from step current
+//! generators, and external spike sources (Poisson trains, spike generators, replayed trains),
+//! each with its list of connections. Dynamic state lives in [`super::engine`].
 //!
 //! Delays are integer steps ≥ 1 (rounded with [`super::time::delay_steps`]); `min_delay` is the
 //! smallest delay of any connection, as NEST's kernel computes it, and sets the slice length.
 
-use super::izhikevich::{IzhParams, UInit};
+use super::izhikevich::{IzhParams, Izhikevich, UInit};
+use super::model::{Arrays, Model};
 use super::static_synapse::Static;
 use super::tsodyks::Tsodyks;
 use crate::error::{Error, Result};
@@ -24,7 +26,7 @@ pub struct CurrentConn {
     pub w: f64,
 }
 
-/// An external spike connection: train k of a [`super::poisson::Trains`] source to a neuron.
+/// An external spike connection: from a train of a [`super::poisson::Trains`] source to a neuron.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExtConn {
     /// Target neuron.
@@ -35,12 +37,13 @@ pub struct ExtConn {
     pub w: f64,
 }
 
-/// The built network.
+/// The built network of neuron model `M`.
 #[derive(Debug, Clone)]
-pub struct Network {
+pub struct Network<M: Model = Izhikevich> {
     pub(crate) n: usize,
-    pub(crate) izh: IzhParams,
-    pub(crate) u_init: UInit,
+    pub(crate) model: M,
+    /// The initial per-neuron arrays (n neurons, no padding).
+    pub(crate) init: M::Arrays,
     pub(crate) static_off: Vec<u32>,
     pub(crate) statics: Vec<Static>,
     pub(crate) tso_off: Vec<u32>,
@@ -49,19 +52,36 @@ pub struct Network {
     pub(crate) tso_order: Vec<u32>,
     pub(crate) n_gens: usize,
     pub(crate) currents: Vec<CurrentConn>,
+    /// CSR offsets of each external train's connections (trains + 1).
+    pub(crate) ext_off: Vec<u32>,
     pub(crate) ext: Vec<ExtConn>,
     pub(crate) min_delay: u64,
     pub(crate) max_delay: u64,
 }
 
-impl Network {
+impl Network<Izhikevich> {
+    /// Neuron parameters.
+    pub fn izh(&self) -> &IzhParams {
+        &self.model.p
+    }
+}
+
+impl<M: Model> Network<M> {
     /// Number of neurons.
     pub fn neurons(&self) -> usize {
         self.n
     }
-    /// Neuron parameters.
-    pub fn izh(&self) -> &IzhParams {
-        &self.izh
+    /// The neuron model (shared constants).
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+    /// The initial per-neuron arrays.
+    pub fn initial(&self) -> &M::Arrays {
+        &self.init
+    }
+    /// Neurons padded to the model's lanes.
+    pub fn padded_len(&self) -> usize {
+        self.n.next_multiple_of(M::LANES.max(1))
     }
     /// Static synapses (all).
     pub fn statics(&self) -> &[Static] {
@@ -75,9 +95,18 @@ impl Network {
     pub fn currents(&self) -> &[CurrentConn] {
         &self.currents
     }
-    /// External spike connections.
+    /// External spike connections (all trains', train after train).
     pub fn external(&self) -> &[ExtConn] {
         &self.ext
+    }
+    /// Number of external trains.
+    pub fn trains(&self) -> usize {
+        self.ext_off.len() - 1
+    }
+    /// The connections of external train k.
+    #[inline(always)]
+    pub fn train_conns(&self, k: usize) -> &[ExtConn] {
+        &self.ext[self.ext_off[k] as usize..self.ext_off[k + 1] as usize]
     }
     /// Number of step current generators.
     pub fn generators(&self) -> usize {
@@ -119,21 +148,30 @@ impl Network {
 
 /// Collects neurons and connections, then builds the CSR [`Network`].
 #[derive(Debug, Clone)]
-pub struct NetworkBuilder {
+pub struct NetworkBuilder<M: Model = Izhikevich> {
     n: usize,
-    izh: IzhParams,
-    u_init: UInit,
+    model: M,
+    init: M::Arrays,
     statics: Vec<(u32, Static)>,
     tso: Vec<(u32, Tsodyks)>,
     n_gens: usize,
     currents: Vec<CurrentConn>,
+    ext_off: Vec<u32>,
     ext: Vec<ExtConn>,
 }
 
-impl NetworkBuilder {
+impl NetworkBuilder<Izhikevich> {
     /// `n` izhikevich neurons with parameters `izh` and initial-U convention `u_init`.
     pub fn new(n: usize, izh: IzhParams, u_init: UInit) -> Self {
-        NetworkBuilder { n, izh, u_init, statics: vec![], tso: vec![], n_gens: 0, currents: vec![], ext: vec![] }
+        let model = Izhikevich { p: izh, u_init };
+        NetworkBuilder::of(model, model.arrays(n))
+    }
+}
+
+impl<M: Model> NetworkBuilder<M> {
+    /// The neurons of `init` (their number, initial state and per-neuron parameters) of `model`.
+    pub fn of(model: M, init: M::Arrays) -> Self {
+        NetworkBuilder { n: init.len(), model, init, statics: vec![], tso: vec![], n_gens: 0, currents: vec![], ext_off: vec![0], ext: vec![] }
     }
 
     fn check(&self, what: &str, pre: Option<u32>, post: u32, delay: u32) -> Result<()> {
@@ -179,15 +217,25 @@ impl NetworkBuilder {
         Ok(())
     }
 
-    /// An external spike connection; returns its train index k.
+    /// An external train with one connection (a `poisson_generator`'s independent train per
+    /// target); returns its train index k.
     pub fn add_external(&mut self, e: ExtConn) -> Result<usize> {
-        self.check("external connection", None, e.target, e.delay)?;
-        self.ext.push(e);
-        Ok(self.ext.len() - 1)
+        self.add_train(&[e])
+    }
+
+    /// An external train into the connections `conns` (a `spike_generator` and its synapses, in
+    /// their order); returns its train index k.
+    pub fn add_train(&mut self, conns: &[ExtConn]) -> Result<usize> {
+        for e in conns {
+            self.check("external connection", None, e.target, e.delay)?;
+        }
+        self.ext.extend_from_slice(conns);
+        self.ext_off.push(self.ext.len() as u32);
+        Ok(self.ext_off.len() - 2)
     }
 
     /// Build the CSR network. Within one presynaptic neuron, synapses keep their insertion order.
-    pub fn build(self) -> Network {
+    pub fn build(self) -> Network<M> {
         let n = self.n;
         let delays = self
             .statics
@@ -208,8 +256,8 @@ impl NetworkBuilder {
         let (tso_off, tsodyks, tso_order) = csr(n, self.tso);
         Network {
             n,
-            izh: self.izh,
-            u_init: self.u_init,
+            model: self.model,
+            init: self.init,
             static_off,
             statics,
             tso_off,
@@ -217,6 +265,7 @@ impl NetworkBuilder {
             tso_order,
             n_gens: self.n_gens,
             currents: self.currents,
+            ext_off: self.ext_off,
             ext: self.ext,
             min_delay,
             max_delay,

@@ -95,6 +95,7 @@ impl Trains for Replayed {
 }
 
 /// No external trains at all.
+#[derive(Debug, Clone, Copy, Default)]
 pub struct NoTrains;
 
 impl Trains for NoTrains {

@@ -1,26 +1,9 @@
-//! The step loop (docs/nest-semantics.md §1.10) and the [`Observer`] hook.
-//!
-//! Per step m:
-//! 1. every step current generator emits amp(m); connection (w, D) adds w·amp(m) into current
-//!    slot m + D of its target (§1.3). The amplitudes are piecewise constant, so this is done
-//!    event-driven by [`CurrentInput`]: the current a neuron uses changes only in the steps
-//!    s_j + D, and is recomputed there exactly as the slot would have summed it;
-//! 2. every external train event emitted in step m (multiplicity n) adds w·n into spike slot
-//!    m + d of its target (§1.5);
-//! 3. every neuron applies the §1.2 update with spike slot m and the current stored in step m−1;
-//! 4. each neuron that fired (stamp m+1), in index order, delivers through its static synapses
-//!    (w into slot m + d) and its tsodyks synapses (§1.6 update at t = stamp time, w·Δy into slot
-//!    m + d). Spikes of the last slice (the last `min_delay` steps) are not delivered: NEST
-//!    delivers at slice boundaries, so those never reach their synapses (§1.1); their deliveries
-//!    would land after the end anyway, so only the final tsodyks state notices.
-//!
-//! The loop itself and its state are in [`super::engine`]: all buffers are allocated before the
-//! loop, the loop allocates nothing (in a step without an external event or a current change
-//! each costs one compare). Observers are a generic parameter, so `()` (no recording) compiles
-//! to nothing.
+//! Whole runs of the engine ([`super::engine`], which describes the step) and the [`Observer`]
+//! hook. Observers are a generic parameter, so `()` (no recording) compiles to nothing.
 
 use super::current_input::CurrentInput;
 use super::engine::Engine;
+use super::model::Model;
 use super::network::Network;
 use super::poisson::Trains;
 use super::step_current::StepCurrent;
@@ -123,8 +106,8 @@ pub struct Outcome {
 /// One [`Engine::advance`] over the whole run, on the level [`Simd::chosen`] (the widest the
 /// CPU runs unless `RESBENCH_SIMD` says otherwise): only the vector width of the neuron pass
 /// differs between levels, so every level gives the same bits.
-pub fn simulate<T: Trains, O: Observer>(
-    net: &Network,
+pub fn simulate<M: Model, T: Trains, O: Observer>(
+    net: &Network<M>,
     n_steps: u64,
     gens: &[StepCurrent],
     trains: &mut T,
@@ -134,9 +117,9 @@ pub fn simulate<T: Trains, O: Observer>(
 }
 
 /// [`simulate`] on a given [`Simd`] level.
-pub fn simulate_on<T: Trains, O: Observer>(
+pub fn simulate_on<M: Model, T: Trains, O: Observer>(
     simd: Simd,
-    net: &Network,
+    net: &Network<M>,
     n_steps: u64,
     gens: &[StepCurrent],
     trains: &mut T,
@@ -147,9 +130,10 @@ pub fn simulate_on<T: Trains, O: Observer>(
     Ok(engine.finish())
 }
 
-/// The engine of a whole run of `n_steps` (generators checked; spikes of the last slice not
-/// delivered), before its first step.
-pub(super) fn start<'a, T: Trains>(simd: Simd, net: &'a Network, n_steps: u64, gens: &'a [StepCurrent], trains: &mut T) -> Result<Engine<'a>> {
+/// The engine of a whole run of `n_steps` (generators checked: one per generator of the network,
+/// or none for a network fed by spike trains only; spikes of the last slice not delivered),
+/// before its first step.
+pub fn start<'a, M: Model, T: Trains>(simd: Simd, net: &'a Network<M>, n_steps: u64, gens: &'a [StepCurrent], trains: &mut T) -> Result<Engine<'a, M>> {
     let (currents, last_slice) = whole_run(net, n_steps, gens)?;
     Ok(Engine::new(net, currents, trains, simd, last_slice))
 }
@@ -157,7 +141,7 @@ pub(super) fn start<'a, T: Trains>(simd: Simd, net: &'a Network, n_steps: u64, g
 /// What a whole run of `n_steps` starts from: the current inputs of `gens` (checked: one per
 /// generator) and the first step of the last slice, whose spikes are not delivered. Shared by
 /// [`start`] and [`super::batch`], so both set a run up identically.
-pub(super) fn whole_run<'a>(net: &'a Network, n_steps: u64, gens: &'a [StepCurrent]) -> Result<(CurrentInput<'a>, u64)> {
+pub(super) fn whole_run<'a, M: Model>(net: &'a Network<M>, n_steps: u64, gens: &'a [StepCurrent]) -> Result<(CurrentInput<'a>, u64)> {
     if gens.len() != net.n_gens {
         return Err(Error::param("generators", gens.len(), &format!("{} step current generators", net.n_gens)));
     }

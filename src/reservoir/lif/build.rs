@@ -24,15 +24,15 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Gamma, StandardNormal};
 
-use super::neuron::{Consts, Propagators};
+use crate::snn::iaf_psc_exp::{Consts, IafArrays, IafPscExp, Propagators};
 use super::params::{LifInput, LifParams};
 use crate::error::{Error, Result};
 use crate::seed::{self, Purpose};
-use crate::snn::network::CurrentConn;
+use crate::snn::network::{CurrentConn, ExtConn, Network, NetworkBuilder};
 use crate::snn::time::{delay_steps, ms_to_steps, H};
 use crate::snn::tsodyks::{Tsodyks, TsodyksParams};
 
-/// The built liquid (immutable).
+/// The built liquid (immutable): the column as drawn and its network on the engine.
 #[derive(Debug, Clone)]
 pub struct LifNet {
     /// Number of neurons.
@@ -47,10 +47,6 @@ pub struct LifNet {
     pub consts: Vec<Consts>,
     /// Initial V_m − E_L per neuron.
     pub v_init: Vec<f64>,
-    /// CSR offsets of outgoing synapses per presynaptic neuron (n + 1).
-    pub off: Vec<u32>,
-    /// Synapses in their initial state, by presynaptic neuron, targets ascending.
-    pub syn: Vec<Tsodyks>,
     /// Input connections (generator = channel): current connections (w × amplitude, pA), or
     /// with `spike_input` the static synapses of the spike generators (w pA per spike).
     pub currents: Vec<CurrentConn>,
@@ -58,17 +54,77 @@ pub struct LifNet {
     pub spike_input: bool,
     /// Input channels.
     pub n_in: usize,
-    /// Smallest and largest delay (steps).
-    pub min_delay: u64,
-    /// Largest delay (steps).
-    pub max_delay: u64,
+    /// The network on the engine: the `iaf_psc_exp` neurons, the tsodyks synapses (by
+    /// presynaptic neuron, in the order given), and the input as step current generators or,
+    /// with `spike_input`, one spike train per channel into its connections.
+    pub net: Network<IafPscExp>,
+}
+
+/// The parts of a column ([`LifNet::assemble`]).
+#[derive(Debug, Clone)]
+pub struct Column {
+    /// Whether neuron i is inhibitory.
+    pub inh: Vec<bool>,
+    /// Grid position of neuron i.
+    pub pos: Vec<[usize; 3]>,
+    /// Propagators.
+    pub prop: Propagators,
+    /// Per-neuron constants.
+    pub consts: Vec<Consts>,
+    /// Initial V_m − E_L per neuron.
+    pub v_init: Vec<f64>,
+    /// Synapses by presynaptic neuron: (pre, synapse in its initial state).
+    pub syn: Vec<(u32, Tsodyks)>,
+    /// Input connections.
+    pub currents: Vec<CurrentConn>,
+    /// Spike input.
+    pub spike_input: bool,
+    /// Input channels.
+    pub n_in: usize,
 }
 
 impl LifNet {
-    /// Outgoing synapse range of neuron j.
+    /// The liquid of `c` with its network (synapses and connections checked: indices inside the
+    /// column and the channels, delays ≥ 1 step, synapse states valid).
+    pub fn assemble(c: Column) -> Result<LifNet> {
+        let n = c.inh.len();
+        let mut b = NetworkBuilder::of(IafPscExp { prop: c.prop }, IafArrays::new(&c.consts, &c.v_init));
+        for &(pre, s) in &c.syn {
+            b.add_tsodyks(pre, s)?;
+        }
+        if c.currents.iter().any(|x| x.gen as usize >= c.n_in) {
+            return Err(Error::param("lif input connection", format!("{:?}", c.currents.iter().find(|x| x.gen as usize >= c.n_in)), &format!("an input channel < {}", c.n_in)));
+        }
+        if c.spike_input {
+            for g in 0..c.n_in as u32 {
+                let conns: Vec<ExtConn> = c.currents.iter().filter(|x| x.gen == g).map(|x| ExtConn { target: x.target, delay: x.delay, w: x.w }).collect();
+                b.add_train(&conns)?;
+            }
+        } else {
+            for _ in 0..c.n_in {
+                b.add_generator();
+            }
+            for &x in &c.currents {
+                b.add_current(x)?;
+            }
+        }
+        Ok(LifNet { n, inh: c.inh, pos: c.pos, prop: c.prop, consts: c.consts, v_init: c.v_init, currents: c.currents, spike_input: c.spike_input, n_in: c.n_in, net: b.build() })
+    }
+
+    /// Outgoing synapse range of neuron j (CSR order of [`LifNet::synapses`]).
     #[inline(always)]
     pub fn out(&self, j: usize) -> std::ops::Range<usize> {
-        self.off[j] as usize..self.off[j + 1] as usize
+        self.net.tsodyks_range(j)
+    }
+
+    /// The synapses in their initial state, by presynaptic neuron.
+    pub fn synapses(&self) -> &[Tsodyks] {
+        self.net.tsodyks()
+    }
+
+    /// Smallest delay (steps): the slice length.
+    pub fn min_delay(&self) -> u64 {
+        self.net.min_delay()
     }
 }
 
@@ -134,9 +190,7 @@ pub fn build(p: &LifParams, n_in: usize, seed: u64) -> Result<LifNet> {
         })
         .collect();
     let pos: Vec<[usize; 3]> = (0..n).map(|i| position(p, i)).collect();
-    let mut off = Vec::with_capacity(n + 1);
     let mut syn = Vec::new();
-    off.push(0u32);
     for a in 0..n {
         for b in 0..n {
             if a == b {
@@ -159,9 +213,8 @@ pub fn build(p: &LifParams, n_in: usize, seed: u64) -> Result<LifNet> {
             }
             let tp = TsodyksParams { big_u: u, tau_psc, tau_fac: 1000.0 * f, tau_rec, u0: 0.0, x0: 1.0 };
             let delay = delay_steps(p.delay_ms(pi, qi)).max(1) as u32;
-            syn.push(tp.synapse(b as u32, delay, w));
+            syn.push((a as u32, tp.synapse(b as u32, delay, w)));
         }
-        off.push(syn.len() as u32);
     }
     let in_delay = delay_steps(p.input_delay_ms).max(1) as u32;
     let spike_input = p.input == LifInput::Poisson;
@@ -179,9 +232,7 @@ pub fn build(p: &LifParams, n_in: usize, seed: u64) -> Result<LifNet> {
             }
         }
     }
-    let delays = syn.iter().map(|s| s.delay as u64).chain(currents.iter().map(|c| c.delay as u64));
-    let (min_delay, max_delay) = delays.fold((u64::MAX, 1u64), |(lo, hi), d| (lo.min(d), hi.max(d)));
-    Ok(LifNet { n, inh, pos, prop, consts, v_init, off, syn, currents, spike_input, n_in, min_delay: min_delay.min(max_delay), max_delay })
+    LifNet::assemble(Column { inh, pos, prop, consts, v_init, syn, currents, spike_input, n_in })
 }
 
 #[cfg(test)]
@@ -198,7 +249,7 @@ mod tests {
             let net = build(&p, 0, seed).unwrap();
             let mut made = std::collections::HashSet::new();
             for a in 0..net.n {
-                for s in &net.syn[net.out(a)] {
+                for s in &net.synapses()[net.out(a)] {
                     made.insert((a, s.target as usize));
                 }
             }
@@ -240,7 +291,7 @@ mod tests {
         assert!(chi2 < q, "χ² = {chi2:.1} over {dof} cells (99.9 % quantile {q:.1})");
         // and a column with C = 0 everywhere has no synapse
         let none = LifParams { c_ee: 0.0, c_ei: 0.0, c_ie: 0.0, c_ii: 0.0, ..p };
-        assert!(build(&none, 0, 1).unwrap().syn.is_empty());
+        assert!(build(&none, 0, 1).unwrap().synapses().is_empty());
     }
 
     #[test]
@@ -251,7 +302,7 @@ mod tests {
         assert_eq!(net.inh.iter().filter(|&&i| i).count(), 27);
         assert!(net.v_init.iter().all(|v| (13.5..15.0).contains(v)));
         for a in 0..net.n {
-            for s in &net.syn[net.out(a)] {
+            for s in &net.synapses()[net.out(a)] {
                 let b = s.target as usize;
                 assert_ne!(a, b);
                 assert_eq!(s.w > 0.0, !net.inh[a], "sign follows the presynaptic class");
@@ -263,7 +314,7 @@ mod tests {
         }
         // mean U of E → E synapses near 0.5 (Gaussian SD 0.25, mean shifted a little by the
         // replacement of non-positive draws)
-        let ee: Vec<f64> = (0..net.n).filter(|&a| !net.inh[a]).flat_map(|a| net.syn[net.out(a)].iter().filter(|s| !net.inh[s.target as usize]).map(|s| s.big_u).collect::<Vec<_>>()).collect();
+        let ee: Vec<f64> = (0..net.n).filter(|&a| !net.inh[a]).flat_map(|a| net.synapses()[net.out(a)].iter().filter(|s| !net.inh[s.target as usize]).map(|s| s.big_u).collect::<Vec<_>>()).collect();
         let mean = ee.iter().sum::<f64>() / ee.len() as f64;
         assert!(ee.len() > 100 && (mean - 0.5).abs() < 0.05, "{} synapses, mean U {mean}", ee.len());
         assert_eq!(net.consts.iter().filter(|c| c.ref_steps == 20).count(), 27);

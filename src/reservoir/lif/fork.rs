@@ -6,17 +6,18 @@
 //! path (its spike draws follow the inputs sample by sample): `run_forked` returns `None`.
 
 use ndarray::{Array2, ArrayView2};
-use super::engine::Engine;
 use super::params::LifState;
 use super::{generators, Lif, VmSampler};
 use crate::error::{Error, Result};
 use crate::reservoir::{Ops, Run};
-use crate::snn::current_input::CurrentInput;
-use crate::snn::fork::{self, Resumable};
+use crate::snn::engine::Engine;
+use crate::snn::fork;
+use crate::snn::iaf_psc_exp::IafPscExp;
 use crate::snn::liquid_state::LiquidState;
-use crate::snn::sim::Observer;
+use crate::snn::poisson::NoTrains;
+use crate::snn::sim::{start, Observer};
 use crate::snn::step_current::StepCurrent;
-use crate::snn::time::{last_slice_start, ms_to_steps};
+use crate::snn::time::ms_to_steps;
 
 impl Lif {
     /// Runs over `inputs` (current input, one length) sharing their common prefix.
@@ -29,9 +30,8 @@ impl Lif {
             gens.push(generators(*x, self.net.n_in, on, iv)?);
         }
         let n_steps = self.steps_for(n);
-        let last_slice = last_slice_start(n_steps, self.net.min_delay);
         let fork = fork::shared_steps(&self.net.currents, &gens, n_steps);
-        let engine = Engine::new(&self.net, CurrentInput::new(&self.net.currents, &gens[0]), last_slice, self.simd);
+        let engine = start(self.simd, &self.net.net, n_steps, &gens[0], &mut NoTrains)?;
         let p = &self.params;
         match p.state {
             LifState::Filtered => {
@@ -47,7 +47,7 @@ impl Lif {
     #[allow(clippy::too_many_arguments)]
     fn continue_each<O: Observer + Clone + Send + Sync>(
         &self,
-        engine: Engine<'_>,
+        engine: Engine<'_, IafPscExp>,
         obs: O,
         fork: u64,
         n_steps: u64,
@@ -55,19 +55,9 @@ impl Lif {
         n: usize,
         states: impl Fn(O) -> Vec<f64> + Sync,
     ) -> Result<Vec<Run>> {
-        fork::continue_each(engine, obs, fork, n_steps, gens, |e, o| {
+        fork::continue_each(engine, (NoTrains, obs), fork, n_steps, gens, |e, (_, o)| {
             let states = Array2::from_shape_vec((n, self.net.n), states(o)).map_err(|err| Error::numerical("lif states", err.to_string()))?;
-            Ok(Run { states, ops: Ops { synaptic_events: e.events, neuron_updates: self.net.n as u64 * n_steps, multiply_adds: 0 } })
+            Ok(Run { states, ops: Ops { synaptic_events: e.stats().spike_events, neuron_updates: self.net.n as u64 * n_steps, multiply_adds: 0 } })
         })
-    }
-}
-
-impl<'a, O: Observer + Clone + Send + Sync> Resumable<'a, O> for Engine<'a> {
-    fn advance_to(&mut self, until: u64, obs: &mut O) -> Result<()> {
-        self.advance(until, obs);
-        Ok(())
-    }
-    fn currents(&mut self) -> &mut CurrentInput<'a> {
-        self.currents_mut()
     }
 }

@@ -4,7 +4,7 @@
 //! synapses, simulated with NEST 3.10's `iaf_psc_exp` + `tsodyks_synapse` semantics
 //! (docs/models.md §6, docs/nest-semantics.md §3).
 //!
-//! * **Neurons** ([`neuron`]): exact integration, τ_m 30 ms, R 1 MΩ (C_m 30 nF), θ 15 mV, reset
+//! * **Neurons** ([`crate::snn::iaf_psc_exp`], on the one engine [`crate::snn::engine`]): exact integration, τ_m 30 ms, R 1 MΩ (C_m 30 nF), θ 15 mV, reset
 //!   13.5 mV, refractory 3 ms (E) / 2 ms (I), background I_b 13.5 nA, V_m(0) ~ U[13.5, 15) mV.
 //! * **Column** ([`build`]): P(a → b) = C·exp(−(D(a,b)/λ)²), λ = 2, C = 0.3 EE, 0.2 EI,
 //!   0.4 IE, 0.1 II; A = 30, 60, −19, −19 nA; U, D, F per class; delays 1.5 ms EE, 0.8 ms else.
@@ -26,11 +26,8 @@
 //! * **Streaming** (file `stream.rs`): the engine advanced from one readout to the next.
 
 pub mod build;
-pub mod engine;
 mod fork;
-pub mod neuron;
 pub mod params;
-pub mod pass;
 pub mod search;
 mod shares;
 pub mod spikes;
@@ -52,9 +49,9 @@ use crate::snn::liquid_state::LiquidState;
 use crate::snn::sim::{Observer, SpikeRecorder};
 use crate::snn::step_current::StepCurrent;
 use crate::simd::Simd;
+use crate::snn::engine::Engine;
 use crate::snn::time::{last_slice_start, ms_to_steps, stamp_ms};
 use build::LifNet;
-use engine::Engine;
 use spikes::SpikeInput;
 
 /// The built liquid (immutable).
@@ -176,7 +173,7 @@ impl Lif {
     pub fn steps_for(&self, n: usize) -> u64 {
         let (_, iv, first) = self.grid();
         let last = first + iv * (n.max(1) as u64 - 1);
-        let md = self.net.min_delay.max(1);
+        let md = self.net.min_delay().max(1);
         last.div_ceil(md) * md
     }
 
@@ -194,7 +191,7 @@ impl Lif {
         if !self.net.spike_input {
             return SpikeInput::none();
         }
-        let mut s = SpikeInput::new(&self.net.currents, self.net.n_in, 0);
+        let mut s = SpikeInput::new(self.net.n_in, 0);
         let mut r = seed::rng(self.seed, Purpose::Noise);
         let mut row = vec![0.0; self.net.n_in];
         for (k, x) in inputs.rows().into_iter().enumerate() {
@@ -221,31 +218,26 @@ impl Lif {
         let n = inputs.nrows();
         let (on, iv, first) = self.grid();
         let n_steps = self.steps_for(n);
-        let last_slice = last_slice_start(n_steps, self.net.min_delay);
-        let gens;
-        let currents = if self.net.spike_input {
-            CurrentInput::new(&[], &[])
-        } else {
-            gens = generators(inputs, self.net.n_in, on, iv)?;
-            CurrentInput::new(&self.net.currents, &gens)
-        };
-        let mut engine = Engine::new(&self.net, currents, last_slice, self.simd).with_spikes(self.input_spikes(inputs));
+        let last_slice = last_slice_start(n_steps, self.net.min_delay());
+        let gens = if self.net.spike_input { vec![] } else { generators(inputs, self.net.n_in, on, iv)? };
+        let mut spikes = self.input_spikes(inputs);
+        let mut engine = Engine::new(&self.net.net, CurrentInput::new(&self.net.net.currents, &gens), &mut spikes, self.simd, last_slice);
         let readout = &self.readout;
         let states = match p.state {
             LifState::Filtered => {
                 let window = ms_to_steps(p.state_window_ms) as u64;
                 let mut obs = (LiquidState::new(readout, self.net.n, first, iv, n, window, p.state_tau_ms), extra);
-                engine.advance(n_steps, &mut obs);
+                engine.advance(n_steps, &mut spikes, &mut obs)?;
                 obs.0.window_sum
             }
             LifState::Vm => {
                 let mut obs = (VmSampler::new(readout, first, iv, n, true), extra);
-                engine.advance(n_steps, &mut obs);
+                engine.advance(n_steps, &mut spikes, &mut obs)?;
                 obs.0.rows
             }
         };
         let states = Array2::from_shape_vec((n, self.net.n), states).map_err(|e| Error::numerical("lif states", e.to_string()))?;
-        let ops = Ops { synaptic_events: engine.events, neuron_updates: self.net.n as u64 * n_steps, multiply_adds: 0 };
+        let ops = Ops { synaptic_events: engine.stats().spike_events, neuron_updates: self.net.n as u64 * n_steps, multiply_adds: 0 };
         Ok((states, ops))
     }
 
@@ -290,7 +282,7 @@ impl Reservoir for Lif {
         self.net.n
     }
     fn fixed_params(&self) -> usize {
-        8 * self.net.syn.len() + 2 * self.net.currents.len() + 2 * self.net.n
+        8 * self.net.synapses().len() + 2 * self.net.currents.len() + 2 * self.net.n
     }
     fn encoding(&self) -> Encoding {
         Encoding::CURRENT_PA

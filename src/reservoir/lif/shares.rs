@@ -37,10 +37,10 @@ impl Lif {
         let p = &self.params;
         let c_m = p.c_m_pf();
         let n_steps = self.steps_for(inputs.nrows());
-        let last_slice = last_slice_start(n_steps, net.min_delay);
+        let last_slice = last_slice_start(n_steps, net.min_delay());
         let mut amount = vec![vec![0.0f64; SOURCES.len()]; net.n];
         let mut events = vec![vec![0u64; SOURCES.len()]; net.n];
-        let mut tso = net.syn.clone();
+        let mut tso = net.synapses().to_vec();
         for (j, stamps) in rec.stamps.iter().enumerate() {
             let g = net.inh[j] as usize;
             for &s in stamps {
@@ -62,8 +62,7 @@ impl Lif {
             let spikes = self.input_spikes(inputs);
             for (gen, q) in spikes.pending.iter().enumerate() {
                 for &m in q {
-                    for &k in spikes.conns_of(gen) {
-                        let c = &net.currents[k as usize];
+                    for c in net.net.train_conns(gen) {
                         if m + (c.delay as u64) < n_steps {
                             let tau = if c.w > 0.0 { p.tau_syn_exc_ms } else { p.tau_syn_inh_ms };
                             amount[c.target as usize][INPUT] += c.w.abs() * tau / c_m;
@@ -135,8 +134,7 @@ mod tests {
         let mut want_ev = 0;
         for (g, q) in spikes.pending.iter().enumerate() {
             for &s in q {
-                for &k in spikes.conns_of(g) {
-                    let c = &m.network().currents[k as usize];
+                for c in m.network().currents.iter().filter(|c| c.gen as usize == g) {
                     if s + (c.delay as u64) < n_steps {
                         want += c.w * 3.0 / 30_000.0;
                         want_ev += 1;

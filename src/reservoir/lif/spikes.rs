@@ -16,8 +16,9 @@
 //!
 //! *Delivery* (docs/nest-semantics.md §3.2): a device's spike goes to its targets while the
 //! device updates, i.e. before the liquid's own spikes of the same `min_delay` slice (which NEST
-//! delivers at the slice's end); the engine adds spike m of generator c, in generator order,
-//! into slot m + d of each connection's target at the start of step m, w > 0 excitatory.
+//! delivers at the slice's end); the engine ([`crate::snn::engine`]) adds spike m of generator
+//! c, in generator order, into slot m + d of each connection's target at the start of step m,
+//! w > 0 excitatory.
 
 use std::collections::VecDeque;
 
@@ -25,30 +26,22 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use super::params::LifParams;
-use crate::snn::network::CurrentConn;
+use crate::snn::poisson::Trains;
 use crate::snn::time::H;
 
-/// Pending input spikes per generator and the connections they go through.
+/// Pending input spikes per generator: the engine's trains ([`Trains`], train k = channel k,
+/// through the network's connections of that channel), queued ahead by the batch run or fed
+/// sample by sample by the stream (then [`crate::snn::engine::Engine::refill`]).
 #[derive(Debug, Clone, Default)]
 pub struct SpikeInput {
     /// Emission steps m (stamp m + 1) still to deliver, per generator, ascending.
     pub pending: Vec<VecDeque<u64>>,
-    /// Connection indices (into the net's input connections) of each generator, file order.
-    by_gen: Vec<Vec<u32>>,
-    /// The earliest pending step (u64::MAX when none).
-    pub next: u64,
 }
 
 impl SpikeInput {
-    /// For `n_gen` generators and their connections `conns` (`reserve` steps per generator).
-    pub fn new(conns: &[CurrentConn], n_gen: usize, reserve: usize) -> Self {
-        let mut by_gen = vec![Vec::new(); n_gen];
-        for (k, c) in conns.iter().enumerate() {
-            if let Some(g) = by_gen.get_mut(c.gen as usize) {
-                g.push(k as u32);
-            }
-        }
-        SpikeInput { pending: (0..n_gen).map(|_| VecDeque::with_capacity(reserve)).collect(), by_gen, next: u64::MAX }
+    /// For `n_gen` generators (`reserve` steps per generator).
+    pub fn new(n_gen: usize, reserve: usize) -> Self {
+        SpikeInput { pending: (0..n_gen).map(|_| VecDeque::with_capacity(reserve)).collect() }
     }
 
     /// No input spikes.
@@ -59,31 +52,6 @@ impl SpikeInput {
     /// Queue a spike of generator `gen` emitted in step `m` (steps per generator ascending).
     pub fn push(&mut self, gen: usize, m: u64) {
         self.pending[gen].push_back(m);
-        self.next = self.next.min(m);
-    }
-
-    /// The connection indices of generator `gen`.
-    #[inline(always)]
-    pub fn conns_of(&self, gen: usize) -> &[u32] {
-        &self.by_gen[gen]
-    }
-
-    /// Remove the spike of step `m` of generator `gen`, if it has one.
-    #[inline(always)]
-    pub fn take(&mut self, gen: usize, m: u64) -> bool {
-        let q = &mut self.pending[gen];
-        if q.front() == Some(&m) {
-            q.pop_front();
-            true
-        } else {
-            false
-        }
-    }
-
-    /// Recompute [`Self::next`] after the spikes of a step were taken.
-    #[inline(always)]
-    pub fn refresh(&mut self) {
-        self.next = self.pending.iter().filter_map(|q| q.front().copied()).min().unwrap_or(u64::MAX);
     }
 
     /// Spikes still pending.
@@ -94,6 +62,13 @@ impl SpikeInput {
     /// Whether no spike is pending.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+}
+
+impl Trains for SpikeInput {
+    #[inline]
+    fn next_event(&mut self, k: usize) -> Option<(u64, u32)> {
+        self.pending.get_mut(k)?.pop_front().map(|m| (m, 1))
     }
 }
 

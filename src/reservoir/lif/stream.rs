@@ -11,15 +11,15 @@ use super::{Lif, LifState, VmSampler};
 use crate::error::{Error, Result};
 use crate::reservoir::stream::{check_finite, check_step, Stepper};
 use crate::reservoir::Ops;
-use crate::snn::current_input::CurrentInput;
-use crate::snn::liquid_state::LiquidState;
 use crate::seed::{self, Purpose};
+use crate::snn::current_input::CurrentInput;
+use crate::snn::engine::Engine;
+use crate::snn::iaf_psc_exp::IafPscExp;
+use crate::snn::liquid_state::LiquidState;
 use crate::snn::time::ms_to_steps;
 use rand_chacha::ChaCha8Rng;
 
 use super::spikes::{draw_sample, SpikeInput};
-
-use super::engine::Engine;
 
 enum Readout {
     Filtered(LiquidState),
@@ -29,7 +29,9 @@ enum Readout {
 /// A running liquid.
 pub(super) struct LifStepper<'a> {
     lif: &'a Lif,
-    engine: Engine<'a>,
+    engine: Engine<'a, IafPscExp>,
+    /// The Poisson input's queued spikes (empty with current input).
+    spikes: SpikeInput,
     readout: Readout,
     on: u64,
     iv: u64,
@@ -44,17 +46,17 @@ impl<'a> LifStepper<'a> {
         let p = &lif.params;
         let (on, iv, first) = lif.grid();
         let net = &lif.net;
-        let (currents, spikes, rng) = if net.spike_input {
-            (CurrentInput::new(&[], &[]), SpikeInput::new(&net.currents, net.n_in, 64), Some(seed::rng(lif.seed, Purpose::Noise)))
+        let (currents, mut spikes, rng) = if net.spike_input {
+            (CurrentInput::new(&[], &[]), SpikeInput::new(net.n_in, 64), Some(seed::rng(lif.seed, Purpose::Noise)))
         } else {
-            (CurrentInput::fed(&net.currents, net.n_in, 4), SpikeInput::none(), None)
+            (CurrentInput::fed(&net.net.currents, net.n_in, 4), SpikeInput::none(), None)
         };
-        let engine = Engine::new(net, currents, u64::MAX, lif.simd).with_spikes(spikes);
+        let engine = Engine::new(&net.net, currents, &mut spikes, lif.simd, u64::MAX);
         let readout = match p.state {
             LifState::Filtered => Readout::Filtered(LiquidState::streaming(&lif.readout, net.n, first, iv, ms_to_steps(p.state_window_ms) as u64, p.state_tau_ms)),
             LifState::Vm => Readout::Vm(VmSampler::new(&lif.readout, first, iv, usize::MAX, false)),
         };
-        Ok(LifStepper { lif, engine, readout, on, iv, first, samples: 0, rng })
+        Ok(LifStepper { lif, engine, spikes, readout, on, iv, first, samples: 0, rng })
     }
 }
 
@@ -69,7 +71,7 @@ impl Stepper for LifStepper<'_> {
         self.samples
     }
     fn ops(&self) -> Ops {
-        Ops { synaptic_events: self.engine.events, neuron_updates: self.lif.net.n as u64 * self.engine.now(), multiply_adds: 0 }
+        Ops { synaptic_events: self.engine.stats().spike_events, neuron_updates: self.lif.net.n as u64 * self.engine.now(), multiply_adds: 0 }
     }
     fn step(&mut self, input: &[f64], out: &mut [f64]) -> Result<()> {
         let k = self.samples;
@@ -81,7 +83,8 @@ impl Stepper for LifStepper<'_> {
             if from < now {
                 return Err(Error::numerical("lif stepper", format!("sample {k}'s input spikes start at step {from}, before the engine's step {now}")));
             }
-            draw_sample(&self.lif.params, r, input, from, to, self.engine.spikes_mut());
+            draw_sample(&self.lif.params, r, input, from, to, &mut self.spikes);
+            self.engine.refill(&mut self.spikes)?;
         } else {
             let o = self.on + self.iv * k;
             let currents = self.engine.currents_mut();
@@ -92,11 +95,11 @@ impl Stepper for LifStepper<'_> {
         let until = self.first + self.iv * k;
         let row = match &mut self.readout {
             Readout::Filtered(s) => {
-                self.engine.advance(until, s);
+                self.engine.advance(until, &mut self.spikes, s)?;
                 (s.emitted() as u64 == k + 1).then(|| s.row().map(|r| r.0)).flatten()
             }
             Readout::Vm(s) => {
-                self.engine.advance(until, s);
+                self.engine.advance(until, &mut self.spikes, s)?;
                 (s.emitted() as u64 == k + 1).then_some(&s.latest[..])
             }
         };

@@ -152,6 +152,169 @@ pub fn step(p: &Propagators, c: &Consts, st: &mut State, i0: f64, s_ex: f64, s_i
     step_fields(p, c, &mut st.y, &mut st.i_ex, &mut st.i_in, &mut st.r, i0, s_ex, s_in)
 }
 
+/// The `iaf_psc_exp` model on the engine ([`super::model`]): the propagators, shared by the
+/// population; per neuron threshold, reset, refractory period and I_e ([`IafArrays`]). Two
+/// receptors, excitatory (0) and inhibitory (1), chosen by the sign of the weight as
+/// `iaf_psc_exp::handle` does (`w > 0` excitatory). The recorded membrane variable is
+/// y = V_m − E_L.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IafPscExp {
+    /// Propagators.
+    pub prop: Propagators,
+}
+
+/// The per-neuron arrays: state (y, I_ex, I_in, refractory count) and constants (θ, reset,
+/// refractory steps, I_e, relative to E_L). The refractory count is held as an f64 (an exact
+/// small integer), so that every array has 8-byte lanes.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct IafArrays {
+    /// V_m − E_L (mV).
+    pub y: Vec<f64>,
+    /// Excitatory synaptic current (pA).
+    pub i_ex: Vec<f64>,
+    /// Inhibitory synaptic current (pA).
+    pub i_in: Vec<f64>,
+    /// Refractory steps left.
+    pub r: Vec<f64>,
+    /// θ − E_L (mV).
+    pub theta: Vec<f64>,
+    /// V_reset − E_L (mV).
+    pub reset: Vec<f64>,
+    /// Refractory period (steps).
+    pub ref_steps: Vec<f64>,
+    /// I_e (pA).
+    pub i_e: Vec<f64>,
+}
+
+impl IafArrays {
+    /// Neurons with the constants `consts`, initial potentials `v_init` (V_m − E_L), no current,
+    /// not refractory.
+    pub fn new(consts: &[Consts], v_init: &[f64]) -> Self {
+        let n = v_init.len();
+        IafArrays {
+            y: v_init.to_vec(),
+            i_ex: vec![0.0; n],
+            i_in: vec![0.0; n],
+            r: vec![0.0; n],
+            theta: consts.iter().map(|c| c.theta).collect(),
+            reset: consts.iter().map(|c| c.reset).collect(),
+            ref_steps: consts.iter().map(|c| c.ref_steps as f64).collect(),
+            i_e: consts.iter().map(|c| c.i_e).collect(),
+        }
+    }
+}
+
+impl super::model::Arrays for IafArrays {
+    fn len(&self) -> usize {
+        self.y.len()
+    }
+    fn append(&mut self, o: &Self) {
+        for (a, b) in [
+            (&mut self.y, &o.y),
+            (&mut self.i_ex, &o.i_ex),
+            (&mut self.i_in, &o.i_in),
+            (&mut self.r, &o.r),
+            (&mut self.theta, &o.theta),
+            (&mut self.reset, &o.reset),
+            (&mut self.ref_steps, &o.ref_steps),
+            (&mut self.i_e, &o.i_e),
+        ] {
+            a.extend_from_slice(b);
+        }
+    }
+    fn observed(&self) -> (&[f64], &[f64]) {
+        (&self.y, &self.y)
+    }
+}
+
+impl super::model::Model for IafPscExp {
+    type Arrays = IafArrays;
+    const RECEPTORS: usize = 2;
+    #[inline(always)]
+    fn receptor(w: f64) -> usize {
+        if w > 0.0 { 0 } else { 1 }
+    }
+    fn same_update(&self, other: &Self) -> bool {
+        let f = |p: &Propagators| [p.p22, p.p21ex, p.p21in, p.p20, p.p11ex, p.p11in].map(f64::to_bits);
+        f(&self.prop) == f(&other.prop)
+    }
+    /// Idle neurons: y = 0, no current, an infinite threshold (never fire).
+    fn padded(&self, a: &IafArrays, n: usize) -> IafArrays {
+        let mut out = a.clone();
+        let n = n.max(a.y.len());
+        for v in [&mut out.y, &mut out.i_ex, &mut out.i_in, &mut out.r, &mut out.reset, &mut out.ref_steps, &mut out.i_e] {
+            v.resize(n, 0.0);
+        }
+        out.theta.resize(n, f64::INFINITY);
+        out
+    }
+    /// The pass of every neuron, written without branches so that the loop vectoriser turns it
+    /// into packed code of the level's width; per neuron, with `free = (r = 0)`:
+    ///
+    /// ```text
+    /// y' = y·P22 + I_ex·P21ex + I_in·P21in + (I_e + I_0)·P20      (computed always, kept if free)
+    /// y  ← free ? y' : y;            r ← free ? r : r − 1
+    /// I_ex ← I_ex·P11ex + S_ex;      I_in ← I_in·P11in + S_in;     S_ex, S_in ← 0
+    /// spike = y ≥ θ − E_L;           r ← spike ? t_ref/h : r;      y ← spike ? V_reset − E_L : y
+    /// ```
+    ///
+    /// Each lane performs exactly the IEEE operations of [`step_fields`] in the same order (the
+    /// value computed while refractory is discarded by a select, never used).
+    #[inline(always)]
+    fn update<const SCALAR: bool>(&self, a: &mut IafArrays, lo: usize, hi: usize, cur: &[f64], s_in: &mut [f64], stride: usize, fired: &mut [u8]) -> bool {
+        let p = &self.prop;
+        let (s_ex, s_inh) = s_in.split_at_mut(stride);
+        let n = hi - lo;
+        let (y, i_ex, i_in, r) = (&mut a.y[lo..hi], &mut a.i_ex[lo..hi], &mut a.i_in[lo..hi], &mut a.r[lo..hi]);
+        let (theta, reset, ref_steps, i_e) = (&a.theta[lo..hi], &a.reset[lo..hi], &a.ref_steps[lo..hi], &a.i_e[lo..hi]);
+        let (i0, s_ex, s_inh, fired) = (&cur[lo..hi], &mut s_ex[lo..hi], &mut s_inh[lo..hi], &mut fired[lo..hi]);
+        let mut any = 0u8;
+        for k in 0..n {
+            let f = if SCALAR {
+                lane_outlined(p, theta[k], reset[k], ref_steps[k], i_e[k], &mut y[k], &mut i_ex[k], &mut i_in[k], &mut r[k], i0[k], s_ex[k], s_inh[k])
+            } else {
+                lane(p, theta[k], reset[k], ref_steps[k], i_e[k], &mut y[k], &mut i_ex[k], &mut i_in[k], &mut r[k], i0[k], s_ex[k], s_inh[k])
+            };
+            s_ex[k] = 0.0;
+            s_inh[k] = 0.0;
+            fired[k] = f;
+            any |= f;
+        }
+        any != 0
+    }
+}
+
+/// The pass's formula on one neuron ([`IafPscExp::update`]); 1 on a spike.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn lane(p: &Propagators, theta: f64, reset: f64, ref_steps: f64, i_e: f64, y: &mut f64, i_ex: &mut f64, i_in: &mut f64, r: &mut f64, i0: f64, s_ex: f64, s_in: f64) -> u8 {
+    let free = *r == 0.0;
+    let integrated = *y * p.p22 + *i_ex * p.p21ex + *i_in * p.p21in + (i_e + i0) * p.p20;
+    let yv = if free { integrated } else { *y };
+    let rv = if free { *r } else { *r - 1.0 };
+    *i_ex = *i_ex * p.p11ex + s_ex;
+    *i_in = *i_in * p.p11in + s_in;
+    let spike = yv >= theta;
+    *r = if spike { ref_steps } else { rv };
+    *y = if spike { reset } else { yv };
+    spike as u8
+}
+
+/// [`lane`] behind a call the optimiser keeps (the `scalar` level: no packed arithmetic).
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn lane_outlined(p: &Propagators, theta: f64, reset: f64, ref_steps: f64, i_e: f64, y: &mut f64, i_ex: &mut f64, i_in: &mut f64, r: &mut f64, i0: f64, s_ex: f64, s_in: f64) -> u8 {
+    lane(p, theta, reset, ref_steps, i_e, y, i_ex, i_in, r, i0, s_ex, s_in)
+}
+
+crate::simd::multiversion! {
+    /// [`IafPscExp::update`] over all neurons of `a` on the level `simd` (for tests and benches).
+    pub fn update_on(m: &IafPscExp, a: &mut IafArrays, cur: &[f64], s_in: &mut [f64], fired: &mut [u8]) -> bool {
+        scalar => { let n = a.y.len(); super::model::Model::update::<true>(m, a, 0, n, cur, s_in, n, fired) },
+        vector => { let n = a.y.len(); super::model::Model::update::<false>(m, a, 0, n, cur, s_in, n, fired) },
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -275,5 +438,47 @@ mod tests {
         assert!((v - want).abs() < 1e-18);
         let near = p21(29.999999, 30.0, 30000.0, H);
         assert!((near - want).abs() / want < 1e-6);
+    }
+
+    /// Every level's pass equals the one-neuron step bit for bit, on states that cover free,
+    /// refractory, firing and sub-threshold neurons and both refractory periods.
+    #[test]
+    fn every_level_equals_the_one_neuron_step() {
+        use crate::simd::Simd;
+        use rand::{RngExt, SeedableRng};
+        let model = IafPscExp { prop: Propagators::new(30.0, 30000.0, 3.0, 6.0, 0.1).unwrap() };
+        let p = model.prop;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let n = 37; // not a multiple of any vector width
+        let consts: Vec<Consts> = (0..n)
+            .map(|k| Consts { theta: 15.0, reset: 13.5, ref_steps: if k % 5 == 0 { 20 } else { 30 }, i_e: rng.random_range(13_000.0..16_000.0) })
+            .collect();
+        let v0: Vec<f64> = (0..n).map(|_| rng.random_range(13.5..15.0)).collect();
+        for simd in Simd::available() {
+            let mut st = IafArrays::new(&consts, &v0);
+            let mut fired = vec![0u8; n];
+            let mut reference: Vec<(f64, f64, f64, u32)> = v0.iter().map(|&y| (y, 0.0, 0.0, 0)).collect();
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+            let mut spikes = 0;
+            for _ in 0..3000 {
+                let i0: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..3000.0)).collect();
+                let sx: Vec<f64> = (0..n).map(|_| if rng.random_bool(0.05) { rng.random_range(0.0..40_000.0) } else { 0.0 }).collect();
+                let si: Vec<f64> = (0..n).map(|_| if rng.random_bool(0.03) { -rng.random_range(0.0..40_000.0) } else { 0.0 }).collect();
+                let mut s_in: Vec<f64> = sx.iter().chain(&si).copied().collect();
+                let any = update_on(simd, &model, &mut st, &i0, &mut s_in, &mut fired);
+                assert!(s_in.iter().all(|&s| s == 0.0), "slots cleared");
+                let mut want_any = false;
+                for k in 0..n {
+                    let (y, ie, ii, r) = &mut reference[k];
+                    let f = step_fields(&p, &consts[k], y, ie, ii, r, i0[k], sx[k], si[k]);
+                    want_any |= f;
+                    spikes += f as u32;
+                    assert_eq!(fired[k] == 1, f, "{}: neuron {k} spike", simd.name());
+                    assert_eq!((st.y[k].to_bits(), st.i_ex[k].to_bits(), st.i_in[k].to_bits(), st.r[k]), (y.to_bits(), ie.to_bits(), ii.to_bits(), *r as f64), "{}: neuron {k}", simd.name());
+                }
+                assert_eq!(any, want_any);
+            }
+            assert!(spikes > 100, "the test drives neurons through threshold and refractoriness ({spikes} spikes)");
+        }
     }
 }
