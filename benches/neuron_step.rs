@@ -39,14 +39,14 @@ fn pass(c: &mut Criterion) {
             let cur: Vec<f64> = (0..n).map(|_| r.random_range(0.0..20.0)).collect();
             let mut v = vec![p.v_init; n];
             let mut u = vec![-13.0; n];
-            let mut s = vec![0.0; n];
+            let s = vec![0.0; n];
             let mut fired = vec![0u8; n];
             g.throughput(Throughput::Elements((n * STEPS) as u64));
             g.bench_with_input(BenchmarkId::new(simd.name(), n), &n, |b, _| {
                 b.iter(|| {
                     let mut any = false;
                     for _ in 0..STEPS {
-                        any |= izhikevich::step_all_on(simd, &p, 0.1, &mut v, &mut u, black_box(&cur), &mut s, &mut fired);
+                        any |= izhikevich::step_all_on(simd, &p, 0.1, &mut v, &mut u, black_box(&cur), black_box(&s), &mut fired);
                     }
                     any
                 })

@@ -27,6 +27,28 @@ fn nest_lif_reference_run_is_reproduced_exactly() {
     assert!(rep.all_match());
 }
 
+/// The third NEST model on the one engine (issue 28): the same column with `iaf_psc_alpha`
+/// neurons (tests/fixtures/nest-lif-alpha-n200), every spike, V_m and final synapse state equal.
+#[test]
+fn nest_alpha_reference_run_is_reproduced_exactly() {
+    use resbench::reservoir::lif::{Lif, LifNeuron, LifParams};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/nest-lif-alpha-n200");
+    let case = LifCase::load(&dir).expect("fixture loads");
+    assert_eq!(case.net.membrane.neuron, LifNeuron::IafPscAlpha);
+    let rep = case.check().expect("replay runs");
+    println!("{rep}");
+    assert_eq!(rep.spikes_expected, 71_939);
+    assert_eq!(rep.spikes_matched, rep.spikes_expected, "every (index, step) identical");
+    assert_eq!(rep.spikes_got, rep.spikes_expected, "spike count");
+    assert_eq!(rep.vm_matched, 135 * 100, "V_m bit-equal");
+    assert_eq!(rep.synapses_matched, 648, "final tsodyks u, x, y equal");
+    assert!(rep.all_match());
+    // the fixture is the model's own liquid of seed 1
+    let m = Lif::new(LifParams { neuron: LifNeuron::IafPscAlpha, ..LifParams::default() }, 1).unwrap();
+    assert!(m.network().synapses().iter().zip(case.net.synapses()).all(|(a, b)| a == b));
+    assert_eq!(m.network().currents, case.net.currents);
+}
+
 /// The exported network is the one the model runs: the same seed gives the fixture's liquid.
 #[test]
 fn the_fixture_is_the_default_liquid_of_seed_1() {

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Run a `lif` network directory (written by `resbench export-lif`: meta.json, neurons.csv,
-connections.csv, currents.csv, input.csv) in NEST 3.10 — iaf_psc_exp neurons, tsodyks_synapse
+connections.csv, currents.csv, input.csv) in NEST 3.10 — iaf_psc_exp or iaf_psc_alpha neurons
+(meta.neuron.model), tsodyks_synapse
 connections, step_current_generator inputs, or with meta.input = "poisson" one spike_generator per
 channel (grid-exact times from input_spikes.csv) into static synapses — and write NEST's outputs beside it: spikes.csv,
 vm.csv (V_m of every neuron for the first meta.vm_ms), states.csv (filtered spike trains at
@@ -46,7 +47,10 @@ def main():
     nest.SetKernelStatus({"resolution": h, "local_num_threads": 1})
     t_build = time.process_time()
     common = {k: float(nrn[k]) for k in ("E_L", "tau_m", "C_m", "tau_syn_ex", "tau_syn_in", "V_th", "V_reset", "I_e")}
-    pop = nest.Create("iaf_psc_exp", len(neurons), params=common)
+    model = nrn.get("model", "iaf_psc_exp")
+    if model not in ("iaf_psc_exp", "iaf_psc_alpha"):
+        raise SystemExit(f"{d}/meta.json: neuron.model is {model!r}, expected iaf_psc_exp or iaf_psc_alpha")
+    pop = nest.Create(model, len(neurons), params=common)
     pop.set([{"V_m": float(r["V_m"]), "t_ref": float(r["t_ref_ms"])} for r in neurons])
     poisson = meta.get("input", "current") == "poisson"
     if poisson:
@@ -143,6 +147,7 @@ def main():
         "spikes": len(spikes),
         "multimeter": mm is not None,
         "input": "poisson" if poisson else "current",
+        "neuron_model": model,
         "max_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
     }
     json.dump(timing, open(os.path.join(d, "nest_timing.json"), "w"), indent=1)

@@ -29,12 +29,14 @@ use serde::Deserialize;
 
 use crate::atomic_file;
 use crate::error::{Error, Result};
-use crate::reservoir::lif::build::{Column, LifNet};
+use crate::reservoir::lif::build::{self, Column, LifNet, Membrane};
 use crate::reservoir::lif::spikes::SpikeInput;
 use crate::simd::Simd;
 use crate::snn::engine::Engine;
-use crate::snn::iaf_psc_exp::{Consts, Propagators};
-use crate::reservoir::lif::{generators, Lif, LifParams};
+use crate::snn::iaf_psc_exp::Consts;
+use crate::snn::model::Model;
+use crate::snn::network::Network;
+use crate::reservoir::lif::{generators, Lif, LifNeuron, LifParams};
 use crate::reservoir::check_inputs;
 use crate::snn::current_input::CurrentInput;
 use crate::snn::liquid_state::LiquidState;
@@ -108,7 +110,7 @@ pub fn export(lif: &Lif, inputs: ArrayView2<f64>, dir: &Path) -> Result<(u64, us
         "state_window_steps": ms_to_steps(p.state_window_ms),
         "vm_ms": VM_MS,
         "neuron": {
-            "model": "iaf_psc_exp", "E_L": 0.0, "tau_m": p.tau_m_ms, "C_m": p.c_m_pf(),
+            "model": neuron_name(p.neuron), "E_L": 0.0, "tau_m": p.tau_m_ms, "C_m": p.c_m_pf(),
             "tau_syn_ex": p.tau_syn_exc_ms, "tau_syn_in": p.tau_syn_inh_ms,
             "V_th": p.theta_mv, "V_reset": p.v_reset_mv, "I_e": 1000.0 * p.i_b_na,
         },
@@ -187,7 +189,12 @@ impl LifCase {
         let meta = Meta::load(dir)?;
         let num = |k: &str| meta.num(k);
         let params: LifParams = meta.parse("params")?;
-        let prop = Propagators::new(num("neuron.tau_m")?, num("neuron.C_m")?, num("neuron.tau_syn_ex")?, num("neuron.tau_syn_in")?, H)?;
+        let neuron = match meta.text("neuron.model") {
+            Some("iaf_psc_exp") => LifNeuron::IafPscExp,
+            Some("iaf_psc_alpha") => LifNeuron::IafPscAlpha,
+            o => return Err(meta.error(format!("`neuron.model` is {o:?}, expected `iaf_psc_exp` or `iaf_psc_alpha`"))),
+        };
+        let membrane = Membrane { neuron, tau_m: num("neuron.tau_m")?, c_m: num("neuron.C_m")?, tau_ex: num("neuron.tau_syn_ex")?, tau_in: num("neuron.tau_syn_in")? };
         let (e_l, theta, reset, i_e) = (num("neuron.E_L")?, num("neuron.V_th")?, num("neuron.V_reset")?, num("neuron.I_e")?);
         let np = dir.join("neurons.csv");
         let (mut inh, mut v_init, mut consts) = (vec![], vec![], vec![]);
@@ -241,7 +248,7 @@ impl LifCase {
             Some(o) => return Err(meta.error(format!("`input` is `{o}`, expected `current` or `poisson`"))),
         };
         let spikes = if spike_input { input_spikes(&dir.join("input_spikes.csv"), n_in)? } else { SpikeInput::none() };
-        let net = LifNet::assemble(Column { inh, pos, prop, consts, v_init, syn, currents, spike_input, n_in }).map_err(|e| Error::data(&cp, format!("the column of connections.csv and currents.csv: {e}")))?;
+        let net = LifNet::assemble(Column { inh, pos, membrane, consts, v_init, syn, currents, spike_input, n_in }).map_err(|e| Error::data(&cp, format!("the column of connections.csv and currents.csv: {e}")))?;
         Ok(LifCase {
             dir: dir.to_path_buf(),
             net,
@@ -259,10 +266,15 @@ impl LifCase {
 
     /// Run and compare with NEST's outputs in the directory.
     pub fn check(&self) -> Result<Report> {
+        build::on_network!(&self.net.net, net => self.check_on(net))
+    }
+
+    /// [`LifCase::check`] on the case's network `net`.
+    fn check_on<M: Model>(&self, net: &Network<M>) -> Result<Report> {
         let last_slice = last_slice_start(self.n_steps, self.net.min_delay());
         let gens = if self.net.spike_input { vec![] } else { generators(self.inputs.view(), self.net.n_in, self.onset, self.interval)? };
         let mut spikes = self.spikes.clone();
-        let mut engine = Engine::new(&self.net.net, CurrentInput::new(&self.net.net.currents, &gens), &mut spikes, Simd::chosen()?, last_slice);
+        let mut engine = Engine::new(net, CurrentInput::new(net.currents(), &gens), &mut spikes, Simd::chosen()?, last_slice);
         let all: Vec<usize> = (0..self.net.n).collect();
         let n_pat = self.inputs.nrows();
         let state = LiquidState::new(&all, self.net.n, self.first, self.interval, n_pat, self.window, self.tau);
@@ -289,6 +301,14 @@ impl LifCase {
             rep.synapse(uxy, fin.get(k));
         }
         Ok(rep)
+    }
+}
+
+/// NEST's name of the neuron model.
+fn neuron_name(n: LifNeuron) -> &'static str {
+    match n {
+        LifNeuron::IafPscExp => "iaf_psc_exp",
+        LifNeuron::IafPscAlpha => "iaf_psc_alpha",
     }
 }
 

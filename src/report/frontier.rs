@@ -167,8 +167,8 @@ pub fn write(ctx: &Ctx, out: &Path) -> Result<Frontier> {
     Ok(f)
 }
 
-fn find<'a>(f: &'a Frontier, dataset: &str, role: Role, kind: &str, budget: Option<usize>) -> Option<&'a Point> {
-    f.points.iter().find(|p| p.dataset == dataset && p.role == role && p.kind == kind && budget.is_none_or(|b| p.budget == b))
+fn find<'a>(f: &'a Frontier, dataset: &str, role: Role, model: &str, budget: Option<usize>) -> Option<&'a Point> {
+    f.points.iter().find(|p| p.dataset == dataset && p.role == role && p.model == model && budget.is_none_or(|b| p.budget == b))
 }
 
 fn reference<'a>(f: &'a Frontier, dataset: &str, role: Role) -> Option<&'a Point> {
@@ -197,8 +197,12 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
     let mut s = String::new();
     let Some(fr) = &ctx.config.frontier else { return s };
     let kinds: Vec<String> = {
-        let mut k: Vec<String> = fr.models.iter().filter_map(|m| ctx.config.model(m)).map(|m| m.kind.clone()).collect();
-        k.dedup();
+        let mut k: Vec<String> = vec![];
+        for m in fr.models.iter().filter_map(|m| ctx.config.model(m)) {
+            if !k.contains(&m.kind) {
+                k.push(m.kind.clone());
+            }
+        }
         k
     };
     let budget_rules: Vec<&str> = kinds.iter().filter_map(|k| ctx.kinds.search_space(k)).map(|sp| sp.budget).collect();
@@ -238,8 +242,8 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
         let paper = reference(f, &d.name, Role::Paper);
         let bases: Vec<&Point> = f.points.iter().filter(|p| p.dataset == d.name && p.role == Role::Baseline).collect();
         let _ = write!(s, "| budget |");
-        for k in &kinds {
-            let _ = write!(s, " {k} (best) test MSE |");
+        for m in &fr.models {
+            let _ = write!(s, " `{m}` (best) test MSE |");
         }
         for m in &fr.sized {
             let _ = write!(s, " `{m}` (not searched) test MSE |");
@@ -248,11 +252,11 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
             let _ = write!(s, " {} test MSE |", b.model);
         }
         s.push('\n');
-        let _ = writeln!(s, "|---|{}", "---|".repeat(kinds.len() + fr.sized.len() + bases.len()));
+        let _ = writeln!(s, "|---|{}", "---|".repeat(fr.models.len() + fr.sized.len() + bases.len()));
         for &b in &fr.budgets {
             let _ = write!(s, "| {b} |");
-            for k in &kinds {
-                let _ = write!(s, " {} |", cell(find(f, &d.name, Role::Search, k, Some(b))));
+            for m in &fr.models {
+                let _ = write!(s, " {} |", cell(find(f, &d.name, Role::Search, m, Some(b))));
             }
             for m in &fr.sized {
                 let p = f.points.iter().find(|p| p.dataset == d.name && p.role == Role::Sized && p.model == *m && p.budget == b);
@@ -264,7 +268,7 @@ pub fn markdown(ctx: &Ctx, f: &Frontier) -> String {
             s.push('\n');
         }
         if let Some(p) = paper {
-            let _ = writeln!(s, "| paper {} ({} liquid neurons) | {} |{}", shout(&p.kind), p.budget, cell(Some(p)), " |".repeat((kinds.len() + fr.sized.len() + bases.len()).saturating_sub(1)));
+            let _ = writeln!(s, "| paper {} ({} liquid neurons) | {} |{}", shout(&p.kind), p.budget, cell(Some(p)), " |".repeat((fr.models.len() + fr.sized.len() + bases.len()).saturating_sub(1)));
         }
         let _ = writeln!(s, "\nBest spiking configuration per budget (`{}`):\n", d.name);
         let _ = writeln!(s, "| budget | val MSE | test MSE | trainable | ops / sample | energy / estimate (nJ) | ridge | params |\n|---|---|---|---|---|---|---|---|");

@@ -128,15 +128,20 @@ fn body<M: Model, T: Trains, O: Observer, const SCALAR: bool>(b: &mut Batch<M>, 
     let stride = spk.len();
     let end = until.iter().copied().max().unwrap_or(0);
     for m in 0..end {
-        for (k, (p, t)) in parts.iter_mut().zip(trains.iter_mut()).enumerate() {
+        for (k, ((p, t), o)) in parts.iter_mut().zip(trains.iter_mut()).zip(obs.iter_mut()).enumerate() {
             if m < until[k] {
                 let (lo, hi) = (off[k], off[k + 1]);
-                p.inputs(m, t, &mut cur[lo..hi], &mut s_in[lo..], stride)?;
+                p.inputs(m, t, &mut cur[lo..hi], &mut s_in[lo..], stride, o)?;
             }
         }
         let mut any = false;
         for &(lo, hi, model) in ranges.iter() {
             any |= model.update::<SCALAR>(arrays, lo, hi, cur, s_in, stride, spk);
+        }
+        for (k, p) in parts.iter_mut().enumerate() {
+            if m < until[k] {
+                p.clear_inputs(m, &mut s_in[off[k]..], stride);
+            }
         }
         for (k, (p, o)) in parts.iter_mut().zip(obs.iter_mut()).enumerate() {
             if m >= until[k] {
@@ -152,7 +157,7 @@ fn body<M: Model, T: Trains, O: Observer, const SCALAR: bool>(b: &mut Batch<M>, 
                     p.outputs(m, flags, o);
                 }
             }
-            p.end_step(m);
+            p.end_step(m, o);
             if O::WANTS_STEP {
                 let n = p.net.n;
                 let (v, u) = arrays.observed();

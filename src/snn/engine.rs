@@ -39,7 +39,7 @@ use super::model::{Arrays, Model};
 use super::network::Network;
 use super::poisson::Trains;
 use super::ring::EventRing;
-use super::sim::{Observer, Outcome, Stats};
+use super::sim::{Delivery, Observer, Outcome, Source, Stats};
 use super::time::stamp_ms;
 use super::tsodyks::{Factors, Tsodyks};
 use crate::error::{Error, Result};
@@ -153,7 +153,7 @@ impl<'a, M: Model> Part<'a, M> {
     /// `cur`, external train events into the spike rings, each ring's slot m into `s_in`
     /// (receptor r of neuron i at `s_in[r·stride + i]`, this network's neurons).
     #[inline(always)]
-    pub(super) fn inputs<T: Trains>(&mut self, m: u64, trains: &mut T, cur: &mut [f64], s_in: &mut [f64], stride: usize) -> Result<()> {
+    pub(super) fn inputs<T: Trains, O: Observer>(&mut self, m: u64, trains: &mut T, cur: &mut [f64], s_in: &mut [f64], stride: usize, obs: &mut O) -> Result<()> {
         let Part { net, rings, currents, ext_queue, queued, due, mult, st, .. } = self;
         let net: &Network<M> = net;
         if m == currents.next() {
@@ -166,7 +166,11 @@ impl<'a, M: Model> Part<'a, M> {
                 let n = mult[k] as f64;
                 let conns = net.train_conns(k);
                 for x in conns {
-                    rings[M::receptor(x.w)].add(m + x.delay as u64, x.target as usize, x.w * n);
+                    let (w, r) = (x.w * n, M::receptor(x.w));
+                    rings[r].add(m + x.delay as u64, x.target as usize, w);
+                    if O::WANTS_DELIVERIES {
+                        obs.delivery(&Delivery { source: Source::Train(k as u32), target: x.target, receptor: r, w, m, delay: x.delay });
+                    }
                 }
                 st.spike_events += conns.len() as u64;
                 match trains.next_event(k) {
@@ -179,10 +183,19 @@ impl<'a, M: Model> Part<'a, M> {
                 }
             }
         }
-        for (r, ring) in rings.iter_mut().enumerate() {
-            ring.drain_into(m, &mut s_in[r * stride..]);
+        for (r, ring) in rings.iter().enumerate() {
+            ring.add_slot_into(m, &mut s_in[r * stride..]);
         }
         Ok(())
+    }
+
+    /// After the neuron update of step `m`: zero the spike input [`Part::inputs`] wrote (only
+    /// the entries with an event) and empty the rings' slots m.
+    #[inline(always)]
+    pub(super) fn clear_inputs(&mut self, m: u64, s_in: &mut [f64], stride: usize) {
+        for (r, ring) in self.rings.iter_mut().enumerate() {
+            ring.clear_slot(m, &mut s_in[r * stride..]);
+        }
     }
 
     /// After the neuron update of step `m`: the scan of the (rare) spike flags `spk` (this
@@ -209,25 +222,29 @@ impl<'a, M: Model> Part<'a, M> {
 
     /// End of step `m`: at the end of a slice, step 4, its deliveries.
     #[inline(always)]
-    pub(super) fn end_step(&mut self, m: u64) {
+    pub(super) fn end_step<O: Observer>(&mut self, m: u64, obs: &mut O) {
         if m + 1 == self.slice_end {
             self.slice_end += self.md;
             if !self.slice.is_empty() {
-                self.deliver_slice();
+                self.deliver_slice(obs);
             }
         }
     }
 
     /// Step 4 (see the module documentation).
     #[inline(never)]
-    fn deliver_slice(&mut self) {
+    fn deliver_slice<O: Observer>(&mut self, obs: &mut O) {
         let Part { net, rings, tso, slice, st, .. } = self;
         let net: &Network<M> = net;
         for &(j, m) in slice.iter() {
             let j = j as usize;
             let t = stamp_ms(m + 1);
             for s in net.static_out(j) {
-                rings[M::receptor(s.w)].add(m + s.delay as u64, s.target as usize, s.w);
+                let r = M::receptor(s.w);
+                rings[r].add(m + s.delay as u64, s.target as usize, s.w);
+                if O::WANTS_DELIVERIES {
+                    obs.delivery(&Delivery { source: Source::Neuron(j as u32), target: s.target, receptor: r, w: s.w, m, delay: s.delay });
+                }
             }
             let r = net.tsodyks_range(j);
             st.spike_events += (net.static_out(j).len() + r.len()) as u64;
@@ -245,7 +262,11 @@ impl<'a, M: Model> Part<'a, M> {
                     }
                 };
                 let w = syn.on_spike_with(t, &f);
-                rings[M::receptor(w)].add(m + syn.delay as u64, syn.target as usize, w);
+                let r = M::receptor(w);
+                rings[r].add(m + syn.delay as u64, syn.target as usize, w);
+                if O::WANTS_DELIVERIES {
+                    obs.delivery(&Delivery { source: Source::Neuron(j as u32), target: syn.target, receptor: r, w, m, delay: syn.delay });
+                }
             }
         }
         slice.clear();
@@ -334,14 +355,16 @@ fn advance_body<M: Model, T: Trains, O: Observer, const SCALAR: bool>(e: &mut En
 fn step_body<M: Model, T: Trains, O: Observer, const SCALAR: bool>(e: &mut Engine<M>, m: u64, trains: &mut T, obs: &mut O) -> Result<()> {
     let Engine { part, arrays, cur, s_in, spk, m: now, .. } = e;
     let stride = spk.len();
-    if let Err(err) = part.inputs(m, trains, cur, s_in, stride) {
+    if let Err(err) = part.inputs(m, trains, cur, s_in, stride, obs) {
         *now = m;
         return Err(err);
     }
-    if part.net.model.update::<SCALAR>(arrays, 0, stride, cur, s_in, stride, spk) {
+    let any = part.net.model.update::<SCALAR>(arrays, 0, stride, cur, s_in, stride, spk);
+    part.clear_inputs(m, s_in, stride);
+    if any {
         part.outputs(m, spk, obs);
     }
-    part.end_step(m);
+    part.end_step(m, obs);
     if O::WANTS_STEP {
         let n = part.net.n;
         let (v, u) = arrays.observed();

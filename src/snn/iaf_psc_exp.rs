@@ -161,6 +161,17 @@ pub fn step(p: &Propagators, c: &Consts, st: &mut State, i0: f64, s_ex: f64, s_i
 pub struct IafPscExp {
     /// Propagators.
     pub prop: Propagators,
+    /// τ_syn of the two receptors (ms): excitatory, inhibitory.
+    pub tau_syn: [f64; 2],
+    /// C_m (pF).
+    pub c_m: f64,
+}
+
+impl IafPscExp {
+    /// For membrane τ_m (ms), capacitance C_m (pF), synaptic τ_ex, τ_in (ms), step h (ms).
+    pub fn new(tau_m: f64, c_m: f64, tau_ex: f64, tau_in: f64, h: f64) -> Result<Self> {
+        Ok(IafPscExp { prop: Propagators::new(tau_m, c_m, tau_ex, tau_in, h)?, tau_syn: [tau_ex, tau_in], c_m })
+    }
 }
 
 /// The per-neuron arrays: state (y, I_ex, I_in, refractory count) and constants (θ, reset,
@@ -234,6 +245,10 @@ impl super::model::Model for IafPscExp {
     fn receptor(w: f64) -> usize {
         if w > 0.0 { 0 } else { 1 }
     }
+    /// The PSC w·e^{−t/τ_syn} carries the charge w·τ_syn.
+    fn jump(&self, receptor: usize, w: f64) -> f64 {
+        w.abs() * self.tau_syn[receptor] / self.c_m
+    }
     fn same_update(&self, other: &Self) -> bool {
         let f = |p: &Propagators| [p.p22, p.p21ex, p.p21in, p.p20, p.p11ex, p.p11in].map(f64::to_bits);
         f(&self.prop) == f(&other.prop)
@@ -261,13 +276,13 @@ impl super::model::Model for IafPscExp {
     /// Each lane performs exactly the IEEE operations of [`step_fields`] in the same order (the
     /// value computed while refractory is discarded by a select, never used).
     #[inline(always)]
-    fn update<const SCALAR: bool>(&self, a: &mut IafArrays, lo: usize, hi: usize, cur: &[f64], s_in: &mut [f64], stride: usize, fired: &mut [u8]) -> bool {
+    fn update<const SCALAR: bool>(&self, a: &mut IafArrays, lo: usize, hi: usize, cur: &[f64], s_in: &[f64], stride: usize, fired: &mut [u8]) -> bool {
         let p = &self.prop;
-        let (s_ex, s_inh) = s_in.split_at_mut(stride);
+        let (s_ex, s_inh) = s_in.split_at(stride);
         let n = hi - lo;
         let (y, i_ex, i_in, r) = (&mut a.y[lo..hi], &mut a.i_ex[lo..hi], &mut a.i_in[lo..hi], &mut a.r[lo..hi]);
         let (theta, reset, ref_steps, i_e) = (&a.theta[lo..hi], &a.reset[lo..hi], &a.ref_steps[lo..hi], &a.i_e[lo..hi]);
-        let (i0, s_ex, s_inh, fired) = (&cur[lo..hi], &mut s_ex[lo..hi], &mut s_inh[lo..hi], &mut fired[lo..hi]);
+        let (i0, s_ex, s_inh, fired) = (&cur[lo..hi], &s_ex[lo..hi], &s_inh[lo..hi], &mut fired[lo..hi]);
         let mut any = 0u8;
         for k in 0..n {
             let f = if SCALAR {
@@ -275,8 +290,6 @@ impl super::model::Model for IafPscExp {
             } else {
                 lane(p, theta[k], reset[k], ref_steps[k], i_e[k], &mut y[k], &mut i_ex[k], &mut i_in[k], &mut r[k], i0[k], s_ex[k], s_inh[k])
             };
-            s_ex[k] = 0.0;
-            s_inh[k] = 0.0;
             fired[k] = f;
             any |= f;
         }
@@ -309,7 +322,7 @@ fn lane_outlined(p: &Propagators, theta: f64, reset: f64, ref_steps: f64, i_e: f
 
 crate::simd::multiversion! {
     /// [`IafPscExp::update`] over all neurons of `a` on the level `simd` (for tests and benches).
-    pub fn update_on(m: &IafPscExp, a: &mut IafArrays, cur: &[f64], s_in: &mut [f64], fired: &mut [u8]) -> bool {
+    pub fn update_on(m: &IafPscExp, a: &mut IafArrays, cur: &[f64], s_in: &[f64], fired: &mut [u8]) -> bool {
         scalar => { let n = a.y.len(); super::model::Model::update::<true>(m, a, 0, n, cur, s_in, n, fired) },
         vector => { let n = a.y.len(); super::model::Model::update::<false>(m, a, 0, n, cur, s_in, n, fired) },
     }
@@ -446,7 +459,7 @@ mod tests {
     fn every_level_equals_the_one_neuron_step() {
         use crate::simd::Simd;
         use rand::{RngExt, SeedableRng};
-        let model = IafPscExp { prop: Propagators::new(30.0, 30000.0, 3.0, 6.0, 0.1).unwrap() };
+        let model = IafPscExp::new(30.0, 30000.0, 3.0, 6.0, 0.1).unwrap();
         let p = model.prop;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         let n = 37; // not a multiple of any vector width
@@ -464,9 +477,8 @@ mod tests {
                 let i0: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..3000.0)).collect();
                 let sx: Vec<f64> = (0..n).map(|_| if rng.random_bool(0.05) { rng.random_range(0.0..40_000.0) } else { 0.0 }).collect();
                 let si: Vec<f64> = (0..n).map(|_| if rng.random_bool(0.03) { -rng.random_range(0.0..40_000.0) } else { 0.0 }).collect();
-                let mut s_in: Vec<f64> = sx.iter().chain(&si).copied().collect();
-                let any = update_on(simd, &model, &mut st, &i0, &mut s_in, &mut fired);
-                assert!(s_in.iter().all(|&s| s == 0.0), "slots cleared");
+                let s_in: Vec<f64> = sx.iter().chain(&si).copied().collect();
+                let any = update_on(simd, &model, &mut st, &i0, &s_in, &mut fired);
                 let mut want_any = false;
                 for k in 0..n {
                     let (y, ie, ii, r) = &mut reference[k];

@@ -114,8 +114,8 @@ fn step_outlined(p: &IzhParams, h: f64, v: &mut f64, u: &mut f64, i: f64, s: f64
 /// of this (8 f64 = one AVX-512 register, two AVX2, four SSE2).
 pub const LANES: usize = 8;
 
-/// One step of every neuron: `v`, `u` updated in place, `s` (spike slot of this step) read and
-/// cleared, `i` the currents stored in the previous step; `fired[k]` = 1 if neuron k fired.
+/// One step of every neuron: `v`, `u` updated in place, `s` the spike slot of this step (read
+/// only: the engine zeroes the entries it wrote), `i` the currents stored in the previous step; `fired[k]` = 1 if neuron k fired.
 /// Returns whether any neuron fired. All slices have the same length (best a multiple of
 /// [`LANES`], so that the vector loop has no remainder).
 ///
@@ -124,15 +124,14 @@ pub const LANES: usize = 8;
 /// [`step`]'s IEEE operations and their order (Rust never contracts to FMA nor reassociates),
 /// so the results are bit-identical to [`step`] at any width.
 #[inline(always)]
-pub fn step_all(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
+pub fn step_all(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &[f64], fired: &mut [u8]) -> bool {
     // A local copy: read through the reference, the reset values c and d (used only where a
     // neuron fires) were compiled to masked gathers; from a copy they are broadcast registers.
     let p = *p;
     let p = &p;
     let mut any = false;
-    for ((((v, u), &i), s), f) in v.iter_mut().zip(u.iter_mut()).zip(i).zip(s.iter_mut()).zip(fired.iter_mut()) {
-        let spike = step(p, h, v, u, i, *s);
-        *s = 0.0;
+    for ((((v, u), &i), &s), f) in v.iter_mut().zip(u.iter_mut()).zip(i).zip(s).zip(fired.iter_mut()) {
+        let spike = step(p, h, v, u, i, s);
         *f = spike as u8;
         any |= spike;
     }
@@ -141,11 +140,10 @@ pub fn step_all(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], 
 
 /// [`step_all`] one neuron at a time (no packed arithmetic): the `scalar` level of
 /// [`crate::simd`].
-pub fn step_all_scalar(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
+pub fn step_all_scalar(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &[f64], fired: &mut [u8]) -> bool {
     let mut any = false;
-    for ((((v, u), &i), s), f) in v.iter_mut().zip(u.iter_mut()).zip(i).zip(s.iter_mut()).zip(fired.iter_mut()) {
-        let spike = step_outlined(p, h, v, u, i, *s);
-        *s = 0.0;
+    for ((((v, u), &i), &s), f) in v.iter_mut().zip(u.iter_mut()).zip(i).zip(s).zip(fired.iter_mut()) {
+        let spike = step_outlined(p, h, v, u, i, s);
         *f = spike as u8;
         any |= spike;
     }
@@ -155,7 +153,7 @@ pub fn step_all_scalar(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &
 crate::simd::multiversion! {
     /// [`step_all`] (or [`step_all_scalar`]) compiled for the level `simd`: the neuron pass alone,
     /// without the engine's events (what `benches/neuron_step.rs` measures against the full step).
-    pub fn step_all_on(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &mut [f64], fired: &mut [u8]) -> bool {
+    pub fn step_all_on(p: &IzhParams, h: f64, v: &mut [f64], u: &mut [f64], i: &[f64], s: &[f64], fired: &mut [u8]) -> bool {
         scalar => step_all_scalar(p, h, v, u, i, s, fired),
         vector => step_all(p, h, v, u, i, s, fired),
     }
@@ -208,6 +206,10 @@ impl super::model::Model for Izhikevich {
     fn receptor(_w: f64) -> usize {
         0
     }
+    /// A spike's weight is the jump (mV).
+    fn jump(&self, _receptor: usize, w: f64) -> f64 {
+        w.abs()
+    }
     fn same_update(&self, other: &Self) -> bool {
         let f = |p: &IzhParams| [p.a, p.b, p.c, p.d, p.v_th, p.i_e, p.v_min].map(f64::to_bits);
         f(&self.p) == f(&other.p)
@@ -220,8 +222,8 @@ impl super::model::Model for Izhikevich {
         out
     }
     #[inline(always)]
-    fn update<const SCALAR: bool>(&self, a: &mut IzhArrays, lo: usize, hi: usize, cur: &[f64], s_in: &mut [f64], _stride: usize, fired: &mut [u8]) -> bool {
-        let (v, u, i, s, f) = (&mut a.v[lo..hi], &mut a.u[lo..hi], &cur[lo..hi], &mut s_in[lo..hi], &mut fired[lo..hi]);
+    fn update<const SCALAR: bool>(&self, a: &mut IzhArrays, lo: usize, hi: usize, cur: &[f64], s_in: &[f64], _stride: usize, fired: &mut [u8]) -> bool {
+        let (v, u, i, s, f) = (&mut a.v[lo..hi], &mut a.u[lo..hi], &cur[lo..hi], &s_in[lo..hi], &mut fired[lo..hi]);
         if SCALAR {
             step_all_scalar(&self.p, super::time::H, v, u, i, s, f)
         } else {
@@ -270,10 +272,9 @@ mod tests {
         let mut any_spike = false;
         for round in 0..200 {
             let s_in: Vec<f64> = (0..n).map(|k| if (k + round) % 7 == 0 { 40.0 } else if (k + round) % 11 == 0 { -80.0 } else { 0.0 }).collect();
-            let (mut s2, mut s3) = (s_in.clone(), s_in.clone());
             let (mut f2, mut f3) = (vec![0u8; n], vec![0u8; n]);
-            let a2 = step_all(&p, 0.1, &mut v2, &mut u2, &i, &mut s2, &mut f2);
-            let a3 = step_all_scalar(&p, 0.1, &mut v3, &mut u3, &i, &mut s3, &mut f3);
+            let a2 = step_all(&p, 0.1, &mut v2, &mut u2, &i, &s_in, &mut f2);
+            let a3 = step_all_scalar(&p, 0.1, &mut v3, &mut u3, &i, &s_in, &mut f3);
             let mut any = false;
             for k in 0..n {
                 let f = step(&p, 0.1, &mut v[k], &mut u[k], i[k], s_in[k]);
@@ -281,7 +282,6 @@ mod tests {
                 any |= f;
             }
             assert_eq!((a2, a3), (any, any));
-            assert!(s2.iter().chain(&s3).all(|x| *x == 0.0), "spike slots are cleared");
             any_spike |= any;
             let bits = |x: &[f64]| x.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
             assert_eq!((bits(&v2), bits(&u2)), (bits(&v), bits(&u)));

@@ -26,6 +26,7 @@
 //! | [`engine`] | the run state and NEST's update cycle for any model, advanced in pieces for streaming; compiled per SIMD level | §1.10 |
 //! | [`batch`] | K independent runs in one loop, neuron state as one structure of arrays, each run bit-identical to its own | §1.10 |
 //! | [`sim`] | whole runs and the [`sim::Observer`] hook (recording costs nothing when off) | §1.9, §1.10 |
+//! | [`input_tally`] | the input each neuron receives per source group, from the engine's deliveries | §1.10 |
 //! | [`liquid_state`] | window-sum and last-spike (eq. 5) readout states | §1.9 |
 //!
 //! The update cycle (generators, spike rings by receptor, the slice's deliveries, the
@@ -39,6 +40,8 @@ pub mod engine;
 pub mod event_queue;
 pub mod fired;
 pub mod fork;
+pub mod iaf_psc_alpha;
+pub mod input_tally;
 pub mod iaf_psc_exp;
 pub mod izhikevich;
 pub mod liquid_state;

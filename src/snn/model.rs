@@ -10,9 +10,9 @@
 //!
 //! Per step m the engine hands the update the current `cur` stored in step m − 1 (generators,
 //! NEST's `currents_` buffer) and, per receptor r, the spike input of slot m, `s_in[r·stride + i]`
-//! for neuron i (summed weight × multiplicity in arrival order); the update reads it, clears it
-//! (sets 0) and writes 1 into `fired[i]` for a neuron that fired in this step (stamp m + 1), 0
-//! otherwise. It must perform each neuron's IEEE operations in NEST's order whatever the vector
+//! for neuron i (summed weight × multiplicity in arrival order); the update reads it (the engine
+//! zeroes the entries it wrote afterwards, so a step without input writes nothing there) and
+//! writes 1 into `fired[i]` for a neuron that fired in this step (stamp m + 1), 0 otherwise. It must perform each neuron's IEEE operations in NEST's order whatever the vector
 //! width (`SCALAR`: one neuron at a time, for the `scalar` level), so that every
 //! [`crate::simd::Simd`] level gives the same bits.
 
@@ -33,9 +33,13 @@ pub trait Model: Clone + Debug + Send + Sync {
     fn same_update(&self, other: &Self) -> bool;
     /// `a` padded to `n` neurons with idle ones (never fire without input).
     fn padded(&self, a: &Self::Arrays, n: usize) -> Self::Arrays;
+    /// The membrane jump (mV) a spike of weight `w` into `receptor` makes if the membrane did not
+    /// leak: for a current-based synapse the charge it delivers over C_m, for a jump model |w|
+    /// itself (the input shares of the diagnostics, [`crate::reservoir::InputShares`]).
+    fn jump(&self, receptor: usize, w: f64) -> f64;
     /// One step of neurons `lo .. hi` (module documentation).
     #[allow(clippy::too_many_arguments)]
-    fn update<const SCALAR: bool>(&self, a: &mut Self::Arrays, lo: usize, hi: usize, cur: &[f64], s_in: &mut [f64], stride: usize, fired: &mut [u8]) -> bool;
+    fn update<const SCALAR: bool>(&self, a: &mut Self::Arrays, lo: usize, hi: usize, cur: &[f64], s_in: &[f64], stride: usize, fired: &mut [u8]) -> bool;
 }
 
 /// A population's per-neuron arrays.

@@ -96,6 +96,50 @@ impl EventRing {
         self.len[s] = n as u32 + 1;
     }
 
+    /// Add the events of `step`'s slot into `input` (indexed by target), keeping the slot: after
+    /// the neuron update, [`EventRing::clear_slot`] zeroes those entries of `input` again and
+    /// empties the slot (so the update need not rewrite every neuron's input).
+    #[inline(always)]
+    pub fn add_slot_into(&self, step: u64, input: &mut [f64]) {
+        let s = (step & self.mask) as usize;
+        let n = self.len[s] as usize;
+        if n == 0 {
+            return;
+        }
+        let inline = n.min(INLINE);
+        let (t, w) = (&self.targets[s * INLINE..s * INLINE + inline], &self.weights[s * INLINE..s * INLINE + inline]);
+        for (&t, &w) in t.iter().zip(w) {
+            input[t as usize] += w;
+        }
+        if n > INLINE {
+            for &(t, w) in self.spill[s].iter() {
+                input[t as usize] += w;
+            }
+        }
+    }
+
+    /// Zero the entries of `input` that [`EventRing::add_slot_into`] wrote for `step` and empty
+    /// the slot.
+    #[inline(always)]
+    pub fn clear_slot(&mut self, step: u64, input: &mut [f64]) {
+        let s = (step & self.mask) as usize;
+        let n = self.len[s] as usize;
+        if n == 0 {
+            return;
+        }
+        for &t in &self.targets[s * INLINE..s * INLINE + n.min(INLINE)] {
+            input[t as usize] = 0.0;
+        }
+        if n > INLINE {
+            let spill = &mut self.spill[s];
+            for &(t, _) in spill.iter() {
+                input[t as usize] = 0.0;
+            }
+            spill.clear();
+        }
+        self.len[s] = 0;
+    }
+
     /// Add the events of `step`'s slot into `input` (indexed by target) and clear the slot.
     #[inline(always)]
     pub fn drain_into(&mut self, step: u64, input: &mut [f64]) {
@@ -141,6 +185,26 @@ mod tests {
         let mut again = vec![0.0; 3];
         sparse.drain_into(5, &mut again);
         assert_eq!(again, vec![0.0; 3], "drained slots are empty");
+    }
+
+    /// Adding a slot and clearing it afterwards gives the drain's sums and leaves the input and
+    /// the slot empty, spilled events included.
+    #[test]
+    fn add_then_clear_equals_drain_and_leaves_zeros() {
+        let (mut a, mut b) = (EventRing::new(10), EventRing::new(10));
+        for k in 0..3 * INLINE {
+            for r in [&mut a, &mut b] {
+                r.add(7, k % 5, 0.1 + k as f64 * 1e-17);
+            }
+        }
+        let (mut x, mut y) = (vec![0.0; 5], vec![0.0; 5]);
+        a.drain_into(7, &mut x);
+        b.add_slot_into(7, &mut y);
+        assert_eq!(x.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), y.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        b.clear_slot(7, &mut y);
+        assert_eq!(y, vec![0.0; 5]);
+        b.add_slot_into(7, &mut y);
+        assert_eq!(y, vec![0.0; 5], "the slot is empty");
     }
 
     /// A slot with more events than it stores inline sums them in arrival order across the

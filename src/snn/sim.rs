@@ -11,22 +11,65 @@ use super::tsodyks::Tsodyks;
 use crate::error::{Error, Result};
 use crate::simd::Simd;
 
+/// Where a delivered spike event comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// A neuron of the network (its static or tsodyks synapse).
+    Neuron(u32),
+    /// External train k (a Poisson or spike generator).
+    Train(u32),
+}
+
+/// One spike event as the engine adds it to a ring: weight `w` (× multiplicity; for a tsodyks
+/// synapse w·Δy) into receptor `receptor` of `target`, emitted in step `m` through a connection
+/// of `delay` steps (it acts in step m + delay).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Delivery {
+    /// The sender.
+    pub source: Source,
+    /// Target neuron.
+    pub target: u32,
+    /// Receptor port of the target.
+    pub receptor: usize,
+    /// Delivered weight.
+    pub w: f64,
+    /// Emission step.
+    pub m: u64,
+    /// Delay (steps).
+    pub delay: u32,
+}
+
 /// Receives what happens during a run. Every method has an empty default.
 pub trait Observer {
     /// Whether [`Observer::step_end`] must be called (checked at compile time).
     const WANTS_STEP: bool = false;
+    /// Whether [`Observer::delivery`] must be called (checked at compile time).
+    const WANTS_DELIVERIES: bool = false;
     /// Neuron `neuron` fired with stamp `stamp` (emitted in step stamp − 1).
     #[inline(always)]
     fn spike(&mut self, _neuron: usize, _stamp: u64) {}
     /// End of step m: V_m and U_m of every neuron after the update of step m (time (m+1)·h).
     #[inline(always)]
     fn step_end(&mut self, _m: u64, _v: &[f64], _u: &[f64]) {}
+    /// A spike event added to a ring, in the engine's order.
+    #[inline(always)]
+    fn delivery(&mut self, _d: &Delivery) {}
 }
 
 impl Observer for () {}
 
 impl<A: Observer, B: Observer> Observer for (A, B) {
     const WANTS_STEP: bool = A::WANTS_STEP || B::WANTS_STEP;
+    const WANTS_DELIVERIES: bool = A::WANTS_DELIVERIES || B::WANTS_DELIVERIES;
+    #[inline(always)]
+    fn delivery(&mut self, d: &Delivery) {
+        if A::WANTS_DELIVERIES {
+            self.0.delivery(d);
+        }
+        if B::WANTS_DELIVERIES {
+            self.1.delivery(d);
+        }
+    }
     #[inline(always)]
     fn spike(&mut self, n: usize, s: u64) {
         self.0.spike(n, s);
@@ -45,6 +88,11 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
 
 impl<O: Observer> Observer for &mut O {
     const WANTS_STEP: bool = O::WANTS_STEP;
+    const WANTS_DELIVERIES: bool = O::WANTS_DELIVERIES;
+    #[inline(always)]
+    fn delivery(&mut self, d: &Delivery) {
+        (**self).delivery(d)
+    }
     #[inline(always)]
     fn spike(&mut self, n: usize, s: u64) {
         (**self).spike(n, s)

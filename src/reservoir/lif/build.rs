@@ -24,13 +24,54 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Gamma, StandardNormal};
 
-use crate::snn::iaf_psc_exp::{Consts, IafArrays, IafPscExp, Propagators};
-use super::params::{LifInput, LifParams};
+use crate::snn::iaf_psc_alpha::{AlphaArrays, IafPscAlpha};
+use crate::snn::iaf_psc_exp::{Consts, IafArrays, IafPscExp};
+use crate::snn::model::Model;
+use super::params::{LifInput, LifNeuron, LifParams};
 use crate::error::{Error, Result};
 use crate::seed::{self, Purpose};
 use crate::snn::network::{CurrentConn, ExtConn, Network, NetworkBuilder};
 use crate::snn::time::{delay_steps, ms_to_steps, H};
 use crate::snn::tsodyks::{Tsodyks, TsodyksParams};
+
+/// The liquid's network on the engine, for the column's neuron model.
+#[derive(Debug, Clone)]
+pub enum LifNetwork {
+    /// `iaf_psc_exp` neurons.
+    Exp(Network<IafPscExp>),
+    /// `iaf_psc_alpha` neurons.
+    Alpha(Network<IafPscAlpha>),
+}
+
+/// `on_network!(net, n => body)`: `body` with `n` bound to the network of either model (the one
+/// place the liquid dispatches on its neuron model; `body` is generic code over
+/// [`crate::snn::model::Model`]).
+#[macro_export]
+#[doc(hidden)]
+macro_rules! on_lif_network {
+    ($net:expr, $n:ident => $body:expr) => {
+        match $net {
+            $crate::reservoir::lif::build::LifNetwork::Exp($n) => $body,
+            $crate::reservoir::lif::build::LifNetwork::Alpha($n) => $body,
+        }
+    };
+}
+pub use on_lif_network as on_network;
+
+/// The membrane and synapse constants of the column's neurons.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Membrane {
+    /// The neuron model.
+    pub neuron: LifNeuron,
+    /// τ_m (ms).
+    pub tau_m: f64,
+    /// C_m (pF).
+    pub c_m: f64,
+    /// τ_syn of excitatory synapses (ms).
+    pub tau_ex: f64,
+    /// τ_syn of inhibitory synapses (ms).
+    pub tau_in: f64,
+}
 
 /// The built liquid (immutable): the column as drawn and its network on the engine.
 #[derive(Debug, Clone)]
@@ -41,8 +82,8 @@ pub struct LifNet {
     pub inh: Vec<bool>,
     /// Grid position of neuron i.
     pub pos: Vec<[usize; 3]>,
-    /// Propagators (shared by all neurons).
-    pub prop: Propagators,
+    /// The neuron model and its constants (shared by all neurons).
+    pub membrane: Membrane,
     /// Per-neuron threshold, reset, refractory steps, I_e.
     pub consts: Vec<Consts>,
     /// Initial V_m − E_L per neuron.
@@ -54,10 +95,10 @@ pub struct LifNet {
     pub spike_input: bool,
     /// Input channels.
     pub n_in: usize,
-    /// The network on the engine: the `iaf_psc_exp` neurons, the tsodyks synapses (by
-    /// presynaptic neuron, in the order given), and the input as step current generators or,
-    /// with `spike_input`, one spike train per channel into its connections.
-    pub net: Network<IafPscExp>,
+    /// The network on the engine: the neurons, the tsodyks synapses (by presynaptic neuron, in
+    /// the order given), and the input as step current generators or, with `spike_input`, one
+    /// spike train per channel into its connections.
+    pub net: LifNetwork,
 }
 
 /// The parts of a column ([`LifNet::assemble`]).
@@ -67,8 +108,8 @@ pub struct Column {
     pub inh: Vec<bool>,
     /// Grid position of neuron i.
     pub pos: Vec<[usize; 3]>,
-    /// Propagators.
-    pub prop: Propagators,
+    /// The neuron model and its constants.
+    pub membrane: Membrane,
     /// Per-neuron constants.
     pub consts: Vec<Consts>,
     /// Initial V_m − E_L per neuron.
@@ -87,45 +128,65 @@ impl LifNet {
     /// The liquid of `c` with its network (synapses and connections checked: indices inside the
     /// column and the channels, delays ≥ 1 step, synapse states valid).
     pub fn assemble(c: Column) -> Result<LifNet> {
+        let m = c.membrane;
+        let net = match m.neuron {
+            LifNeuron::IafPscExp => {
+                let model = IafPscExp::new(m.tau_m, m.c_m, m.tau_ex, m.tau_in, H)?;
+                LifNetwork::Exp(wire(NetworkBuilder::of(model, IafArrays::new(&c.consts, &c.v_init)), &c)?)
+            }
+            LifNeuron::IafPscAlpha => {
+                let model = IafPscAlpha::new(m.tau_m, m.c_m, m.tau_ex, m.tau_in, f64::NEG_INFINITY, H)?;
+                LifNetwork::Alpha(wire(NetworkBuilder::of(model, AlphaArrays::new(&c.consts, &c.v_init)), &c)?)
+            }
+        };
         let n = c.inh.len();
-        let mut b = NetworkBuilder::of(IafPscExp { prop: c.prop }, IafArrays::new(&c.consts, &c.v_init));
-        for &(pre, s) in &c.syn {
-            b.add_tsodyks(pre, s)?;
-        }
-        if c.currents.iter().any(|x| x.gen as usize >= c.n_in) {
-            return Err(Error::param("lif input connection", format!("{:?}", c.currents.iter().find(|x| x.gen as usize >= c.n_in)), &format!("an input channel < {}", c.n_in)));
-        }
-        if c.spike_input {
-            for g in 0..c.n_in as u32 {
-                let conns: Vec<ExtConn> = c.currents.iter().filter(|x| x.gen == g).map(|x| ExtConn { target: x.target, delay: x.delay, w: x.w }).collect();
-                b.add_train(&conns)?;
-            }
-        } else {
-            for _ in 0..c.n_in {
-                b.add_generator();
-            }
-            for &x in &c.currents {
-                b.add_current(x)?;
-            }
-        }
-        Ok(LifNet { n, inh: c.inh, pos: c.pos, prop: c.prop, consts: c.consts, v_init: c.v_init, currents: c.currents, spike_input: c.spike_input, n_in: c.n_in, net: b.build() })
+        Ok(LifNet { n, inh: c.inh, pos: c.pos, membrane: m, consts: c.consts, v_init: c.v_init, currents: c.currents, spike_input: c.spike_input, n_in: c.n_in, net })
     }
 
     /// Outgoing synapse range of neuron j (CSR order of [`LifNet::synapses`]).
     #[inline(always)]
     pub fn out(&self, j: usize) -> std::ops::Range<usize> {
-        self.net.tsodyks_range(j)
+        on_network!(&self.net, n => n.tsodyks_range(j))
     }
 
     /// The synapses in their initial state, by presynaptic neuron.
     pub fn synapses(&self) -> &[Tsodyks] {
-        self.net.tsodyks()
+        on_network!(&self.net, n => n.tsodyks())
     }
 
     /// Smallest delay (steps): the slice length.
     pub fn min_delay(&self) -> u64 {
-        self.net.min_delay()
+        on_network!(&self.net, n => n.min_delay())
     }
+
+    /// The connections of input channel g's spike train (`spike_input`).
+    pub fn train_conns(&self, g: usize) -> &[ExtConn] {
+        on_network!(&self.net, n => n.train_conns(g))
+    }
+}
+
+/// The synapses and input connections of `c` into the builder `b`.
+fn wire<M: Model>(mut b: NetworkBuilder<M>, c: &Column) -> Result<Network<M>> {
+    for &(pre, s) in &c.syn {
+        b.add_tsodyks(pre, s)?;
+    }
+    if let Some(x) = c.currents.iter().find(|x| x.gen as usize >= c.n_in) {
+        return Err(Error::param("lif input connection", format!("channel {} → neuron {}", x.gen, x.target), &format!("an input channel < {}", c.n_in)));
+    }
+    if c.spike_input {
+        for g in 0..c.n_in as u32 {
+            let conns: Vec<ExtConn> = c.currents.iter().filter(|x| x.gen == g).map(|x| ExtConn { target: x.target, delay: x.delay, w: x.w }).collect();
+            b.add_train(&conns)?;
+        }
+    } else {
+        for _ in 0..c.n_in {
+            b.add_generator();
+        }
+        for &x in &c.currents {
+            b.add_current(x)?;
+        }
+    }
+    Ok(b.build())
 }
 
 /// The grid position of neuron i.
@@ -179,7 +240,7 @@ pub fn build(p: &LifParams, n_in: usize, seed: u64) -> Result<LifNet> {
         inh[i] = true;
     }
     let v_init: Vec<f64> = (0..n).map(|_| p.v_init_low + (p.v_init_high - p.v_init_low) * r.random::<f64>()).collect();
-    let prop = Propagators::new(p.tau_m_ms, p.c_m_pf(), p.tau_syn_exc_ms, p.tau_syn_inh_ms, H)?;
+    let membrane = Membrane { neuron: p.neuron, tau_m: p.tau_m_ms, c_m: p.c_m_pf(), tau_ex: p.tau_syn_exc_ms, tau_in: p.tau_syn_inh_ms };
     let consts = inh
         .iter()
         .map(|&i| Consts {
@@ -232,7 +293,7 @@ pub fn build(p: &LifParams, n_in: usize, seed: u64) -> Result<LifNet> {
             }
         }
     }
-    LifNet::assemble(Column { inh, pos, prop, consts, v_init, syn, currents, spike_input, n_in })
+    LifNet::assemble(Column { inh, pos, membrane, consts, v_init, syn, currents, spike_input, n_in })
 }
 
 #[cfg(test)]

@@ -7,12 +7,13 @@
 
 use ndarray::{Array2, ArrayView2};
 use super::params::LifState;
-use super::{generators, Lif, VmSampler};
+use super::{build, generators, Lif, VmSampler};
 use crate::error::{Error, Result};
 use crate::reservoir::{Ops, Run};
 use crate::snn::engine::Engine;
 use crate::snn::fork;
-use crate::snn::iaf_psc_exp::IafPscExp;
+use crate::snn::model::Model;
+use crate::snn::network::Network;
 use crate::snn::liquid_state::LiquidState;
 use crate::snn::poisson::NoTrains;
 use crate::snn::sim::{start, Observer};
@@ -23,31 +24,37 @@ impl Lif {
     /// Runs over `inputs` (current input, one length) sharing their common prefix.
     pub(super) fn run_forked_currents(&self, inputs: &[ArrayView2<f64>]) -> Result<Vec<Run>> {
         let n = inputs[0].nrows();
-        let (on, iv, first) = self.grid();
+        let (on, iv, _) = self.grid();
         let mut gens = Vec::with_capacity(inputs.len());
         for x in inputs {
             self.check(*x)?;
             gens.push(generators(*x, self.net.n_in, on, iv)?);
         }
+        build::on_network!(&self.net.net, net => self.run_forked_on(net, &gens, n))
+    }
+
+    /// [`Lif::run_forked_currents`] on the liquid's network `net` with the generators `gens`.
+    fn run_forked_on<M: Model>(&self, net: &Network<M>, gens: &[Vec<StepCurrent>], n: usize) -> Result<Vec<Run>> {
+        let (_, iv, first) = self.grid();
         let n_steps = self.steps_for(n);
-        let fork = fork::shared_steps(&self.net.currents, &gens, n_steps);
-        let engine = start(self.simd, &self.net.net, n_steps, &gens[0], &mut NoTrains)?;
+        let fork = fork::shared_steps(net.currents(), gens, n_steps);
+        let engine = start(self.simd, net, n_steps, &gens[0], &mut NoTrains)?;
         let p = &self.params;
         match p.state {
             LifState::Filtered => {
                 let window = ms_to_steps(p.state_window_ms) as u64;
                 let obs = LiquidState::new(&self.readout, self.net.n, first, iv, n, window, p.state_tau_ms);
-                self.continue_each(engine, obs, fork, n_steps, &gens, n, |o| o.window_sum)
+                self.continue_each(engine, obs, fork, n_steps, gens, n, |o| o.window_sum)
             }
-            LifState::Vm => self.continue_each(engine, VmSampler::new(&self.readout, first, iv, n, true), fork, n_steps, &gens, n, |o| o.rows),
+            LifState::Vm => self.continue_each(engine, VmSampler::new(&self.readout, first, iv, n, true), fork, n_steps, gens, n, |o| o.rows),
         }
     }
 
     /// Advance `engine` with `obs` to step `fork`, then each of `gens` from a clone to `n_steps`.
     #[allow(clippy::too_many_arguments)]
-    fn continue_each<O: Observer + Clone + Send + Sync>(
+    fn continue_each<M: Model, O: Observer + Clone + Send + Sync>(
         &self,
-        engine: Engine<'_, IafPscExp>,
+        engine: Engine<'_, M>,
         obs: O,
         fork: u64,
         n_steps: u64,

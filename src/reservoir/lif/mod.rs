@@ -37,7 +37,7 @@ use std::ops::Range;
 
 use ndarray::{Array2, ArrayView2};
 
-pub use params::{LifInput, LifParams, LifState};
+pub use params::{LifInput, LifNeuron, LifParams, LifState};
 
 use super::{check_inputs, params as pmap, ModelSpec, Ops, ParamMap, Reservoir, Run, SpikeTrace, Stepper};
 use crate::data::channels::N_TORQUES;
@@ -50,6 +50,8 @@ use crate::snn::sim::{Observer, SpikeRecorder};
 use crate::snn::step_current::StepCurrent;
 use crate::simd::Simd;
 use crate::snn::engine::Engine;
+use crate::snn::model::Model;
+use crate::snn::network::Network;
 use crate::snn::time::{last_slice_start, ms_to_steps, stamp_ms};
 use build::LifNet;
 use spikes::SpikeInput;
@@ -214,6 +216,11 @@ impl Lif {
     /// final synapse states and membrane potentials.
     pub fn simulate_with<O: Observer>(&self, inputs: ArrayView2<f64>, extra: &mut O) -> Result<(Array2<f64>, Ops)> {
         self.check(inputs)?;
+        build::on_network!(&self.net.net, net => self.simulate_on(net, inputs, extra))
+    }
+
+    /// [`Lif::simulate_with`] on the liquid's network `net` (inputs checked).
+    fn simulate_on<M: Model, O: Observer>(&self, net: &Network<M>, inputs: ArrayView2<f64>, extra: &mut O) -> Result<(Array2<f64>, Ops)> {
         let p = &self.params;
         let n = inputs.nrows();
         let (on, iv, first) = self.grid();
@@ -221,7 +228,7 @@ impl Lif {
         let last_slice = last_slice_start(n_steps, self.net.min_delay());
         let gens = if self.net.spike_input { vec![] } else { generators(inputs, self.net.n_in, on, iv)? };
         let mut spikes = self.input_spikes(inputs);
-        let mut engine = Engine::new(&self.net.net, CurrentInput::new(&self.net.net.currents, &gens), &mut spikes, self.simd, last_slice);
+        let mut engine = Engine::new(net, CurrentInput::new(net.currents(), &gens), &mut spikes, self.simd, last_slice);
         let readout = &self.readout;
         let states = match p.state {
             LifState::Filtered => {
@@ -263,7 +270,7 @@ fn build_boxed(p: &ParamMap, input_dim: usize, seed: u64) -> Result<Box<dyn Rese
 /// Registry entry.
 pub const SPEC: ModelSpec = ModelSpec {
     name: "maass",
-    about: "Maass et al. (2002) liquid: 15×3×3 iaf_psc_exp neurons, distance-dependent tsodyks synapses, NEST-exact",
+    about: "Maass et al. (2002) liquid: 15×3×3 iaf_psc_exp (or iaf_psc_alpha) neurons, distance-dependent tsodyks synapses, NEST-exact",
     build: build_boxed,
     search: Some(search::SPACE),
 };
@@ -324,7 +331,7 @@ impl Reservoir for Lif {
         self.input_shares_of(inputs).map(Some)
     }
     fn start(&self) -> Result<Box<dyn Stepper + '_>> {
-        Ok(Box::new(stream::LifStepper::new(self)?))
+        build::on_network!(&self.net.net, net => Ok(Box::new(stream::LifStepper::new(self, net)?) as Box<dyn Stepper + '_>))
     }
 }
 

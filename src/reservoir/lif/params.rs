@@ -37,6 +37,20 @@ pub enum LifInput {
     Poisson,
 }
 
+/// The neuron model of the column (NEST 3.10 models on the one engine, [`crate::snn::model`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LifNeuron {
+    /// `iaf_psc_exp`: exponential PSCs of amplitude A decaying with τ_syn (the paper's
+    /// "exponentially decaying" currents).
+    #[default]
+    IafPscExp,
+    /// `iaf_psc_alpha`: alpha-shaped PSCs A·(t/τ_syn)·e^{1 − t/τ_syn} of the same peak A (hence
+    /// e ≈ 2.72 times the charge of the exponential PSC of the same A), every other constant
+    /// unchanged.
+    IafPscAlpha,
+}
+
 /// One class's Markram–Tsodyks means (U, D in s, F in s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stp {
@@ -149,6 +163,8 @@ pub struct LifParams {
     pub input_delay_ms: f64,
     /// Input form: `current` (default) or `poisson`.
     pub input: LifInput,
+    /// Neuron model: `iaf_psc_exp` (default, the paper's) or `iaf_psc_alpha`.
+    pub neuron: LifNeuron,
     /// Poisson input: rate (Hz) of a channel whose encoded value is at the bottom of the
     /// encoding (0 pA). Default 0; range [0, rate_max_hz].
     pub rate_min_hz: f64,
@@ -228,6 +244,7 @@ impl Default for LifParams {
             input_w_inh: 15.0,
             input_delay_ms: 1.0,
             input: LifInput::Current,
+            neuron: LifNeuron::IafPscExp,
             rate_min_hz: 0.0,
             rate_max_hz: 200.0,
             poisson_a_exc: 18.0,

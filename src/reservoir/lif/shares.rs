@@ -10,68 +10,43 @@
 //! current I (pA) held for one step h:       |I|·h / C_m        (analog input, background I_b)
 //! ```
 //!
-//! with w the weight actually delivered (a tsodyks synapse's w·Δy from its own state at the spike
-//! time). A spike with stamp s (step m = s − 1) counts if it is delivered (m before the last
-//! slice, as in the run) and lands inside the run (m + d < steps); an input current counts over
-//! the steps it is used; the background over every step. The columns are, in order, `liquid E`,
+//! (an alpha PSC of peak w carries e·w·τ_s: [`crate::snn::model::Model::jump`]) with w the weight
+//! actually delivered (a tsodyks synapse's w·Δy from its own state at the spike time), tallied
+//! from the engine's own deliveries ([`crate::snn::input_tally`]): spikes of the last slice are
+//! not delivered, an event counts if it lands inside the run (m + d < steps); an input current
+//! counts over the steps it is used; the background over every step. The columns are, in order, `liquid E`,
 //! `liquid I`, `input` (the `encoders` column of `diagnostics.csv`) and `background` (its
 //! `noise` column).
 
 use ndarray::ArrayView2;
 
-use super::Lif;
+use super::{build, Lif};
 use crate::error::Result;
 use crate::reservoir::InputShares;
-use crate::snn::sim::SpikeRecorder;
-use crate::snn::time::{last_slice_start, stamp_ms, H};
+use crate::snn::input_tally::InputTally;
+use crate::snn::sim::Source;
+use crate::snn::time::H;
 
 /// Source groups, in column order.
 pub const SOURCES: [&str; 4] = ["liquid E", "liquid I", "input", "background"];
+const INPUT: usize = 2;
 
 impl Lif {
     /// Input shares of every neuron over a run on `inputs` (encoded currents, pA).
     pub fn input_shares_of(&self, inputs: ArrayView2<f64>) -> Result<InputShares> {
-        let mut rec = SpikeRecorder::new(self.net.n);
-        self.simulate_with(inputs, &mut rec)?;
         let net = &self.net;
+        let n_steps = self.steps_for(inputs.nrows());
+        let (mut amount, mut events) = build::on_network!(&net.net, nw => {
+            let mut tally = InputTally::new(nw.model(), net.n, SOURCES.len(), n_steps, |s| match s {
+                Source::Neuron(j) => net.inh[j as usize] as usize,
+                Source::Train(_) => INPUT,
+            });
+            self.simulate_with(inputs, &mut tally)?;
+            (tally.amount, tally.events)
+        });
         let p = &self.params;
         let c_m = p.c_m_pf();
-        let n_steps = self.steps_for(inputs.nrows());
-        let last_slice = last_slice_start(n_steps, net.min_delay());
-        let mut amount = vec![vec![0.0f64; SOURCES.len()]; net.n];
-        let mut events = vec![vec![0u64; SOURCES.len()]; net.n];
-        let mut tso = net.synapses().to_vec();
-        for (j, stamps) in rec.stamps.iter().enumerate() {
-            let g = net.inh[j] as usize;
-            for &s in stamps {
-                let m = s - 1;
-                if m >= last_slice {
-                    continue;
-                }
-                for syn in &mut tso[net.out(j)] {
-                    let w = syn.on_spike(stamp_ms(s));
-                    if m + (syn.delay as u64) < n_steps {
-                        amount[syn.target as usize][g] += w.abs() * syn.tau_psc / c_m;
-                        events[syn.target as usize][g] += 1;
-                    }
-                }
-            }
-        }
-        const INPUT: usize = 2;
-        if net.spike_input {
-            let spikes = self.input_spikes(inputs);
-            for (gen, q) in spikes.pending.iter().enumerate() {
-                for &m in q {
-                    for c in net.net.train_conns(gen) {
-                        if m + (c.delay as u64) < n_steps {
-                            let tau = if c.w > 0.0 { p.tau_syn_exc_ms } else { p.tau_syn_inh_ms };
-                            amount[c.target as usize][INPUT] += c.w.abs() * tau / c_m;
-                            events[c.target as usize][INPUT] += 1;
-                        }
-                    }
-                }
-            }
-        } else {
+        if !net.spike_input {
             let (on, iv, _) = self.grid();
             for c in &net.currents {
                 for (k, &x) in inputs.column(c.gen as usize).iter().enumerate() {

@@ -14,7 +14,8 @@ use crate::reservoir::Ops;
 use crate::seed::{self, Purpose};
 use crate::snn::current_input::CurrentInput;
 use crate::snn::engine::Engine;
-use crate::snn::iaf_psc_exp::IafPscExp;
+use crate::snn::model::Model;
+use crate::snn::network::Network;
 use crate::snn::liquid_state::LiquidState;
 use crate::snn::time::ms_to_steps;
 use rand_chacha::ChaCha8Rng;
@@ -27,9 +28,9 @@ enum Readout {
 }
 
 /// A running liquid.
-pub(super) struct LifStepper<'a> {
+pub(super) struct LifStepper<'a, M: Model> {
     lif: &'a Lif,
-    engine: Engine<'a, IafPscExp>,
+    engine: Engine<'a, M>,
     /// The Poisson input's queued spikes (empty with current input).
     spikes: SpikeInput,
     readout: Readout,
@@ -41,17 +42,18 @@ pub(super) struct LifStepper<'a> {
     rng: Option<ChaCha8Rng>,
 }
 
-impl<'a> LifStepper<'a> {
-    pub(super) fn new(lif: &'a Lif) -> Result<Self> {
+impl<'a, M: Model> LifStepper<'a, M> {
+    /// The liquid `lif` streaming on its network `network`.
+    pub(super) fn new(lif: &'a Lif, network: &'a Network<M>) -> Result<Self> {
         let p = &lif.params;
         let (on, iv, first) = lif.grid();
         let net = &lif.net;
         let (currents, mut spikes, rng) = if net.spike_input {
             (CurrentInput::new(&[], &[]), SpikeInput::new(net.n_in, 64), Some(seed::rng(lif.seed, Purpose::Noise)))
         } else {
-            (CurrentInput::fed(&net.net.currents, net.n_in, 4), SpikeInput::none(), None)
+            (CurrentInput::fed(network.currents(), net.n_in, 4), SpikeInput::none(), None)
         };
-        let engine = Engine::new(&net.net, currents, &mut spikes, lif.simd, u64::MAX);
+        let engine = Engine::new(network, currents, &mut spikes, lif.simd, u64::MAX);
         let readout = match p.state {
             LifState::Filtered => Readout::Filtered(LiquidState::streaming(&lif.readout, net.n, first, iv, ms_to_steps(p.state_window_ms) as u64, p.state_tau_ms)),
             LifState::Vm => Readout::Vm(VmSampler::new(&lif.readout, first, iv, usize::MAX, false)),
@@ -60,7 +62,7 @@ impl<'a> LifStepper<'a> {
     }
 }
 
-impl Stepper for LifStepper<'_> {
+impl<M: Model> Stepper for LifStepper<'_, M> {
     fn input_dim(&self) -> usize {
         self.lif.net.n_in
     }
