@@ -192,7 +192,8 @@ impl LifCase {
         let neuron = match meta.text("neuron.model") {
             Some("iaf_psc_exp") => LifNeuron::IafPscExp,
             Some("iaf_psc_alpha") => LifNeuron::IafPscAlpha,
-            o => return Err(meta.error(format!("`neuron.model` is {o:?}, expected `iaf_psc_exp` or `iaf_psc_alpha`"))),
+            Some(o) => return Err(meta.error(format!("`neuron.model` is `{o}`, expected `iaf_psc_exp` or `iaf_psc_alpha`"))),
+            None => return Err(meta.error("`neuron.model` is missing, expected `iaf_psc_exp` or `iaf_psc_alpha`")),
         };
         let membrane = Membrane { neuron, tau_m: num("neuron.tau_m")?, c_m: num("neuron.C_m")?, tau_ex: num("neuron.tau_syn_ex")?, tau_in: num("neuron.tau_syn_in")? };
         let (e_l, theta, reset, i_e) = (num("neuron.E_L")?, num("neuron.V_th")?, num("neuron.V_reset")?, num("neuron.I_e")?);

@@ -29,7 +29,7 @@
 //! every [`crate::simd::Simd`] level gives the same bits. The model is one file on the engine
 //! ([`super::model`]): nothing else in `snn` knows it.
 
-use super::iaf_psc_exp::{nest_expm1, Consts};
+use super::iaf_psc_exp::{nest_expm1, ConstArrays, Consts};
 use super::model::{Arrays, Model};
 use crate::error::Result;
 use crate::validate;
@@ -125,7 +125,7 @@ impl IafPscAlpha {
 }
 
 /// The per-neuron arrays: state (y, I and dI per receptor, refractory count as an exact f64)
-/// and constants (θ, reset, refractory steps, I_e; relative to E_L as in [`Consts`]).
+/// and the constants shared with `iaf_psc_exp` ([`ConstArrays`]).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct AlphaArrays {
     /// V_m − E_L (mV).
@@ -140,36 +140,20 @@ pub struct AlphaArrays {
     pub di_in: Vec<f64>,
     /// Refractory steps left.
     pub r: Vec<f64>,
-    /// θ − E_L (mV).
-    pub theta: Vec<f64>,
-    /// V_reset − E_L (mV).
-    pub reset: Vec<f64>,
-    /// Refractory period (steps).
-    pub ref_steps: Vec<f64>,
-    /// I_e (pA).
-    pub i_e: Vec<f64>,
+    /// Per-neuron constants.
+    pub c: ConstArrays,
 }
 
 impl AlphaArrays {
     /// Neurons with constants `consts` and initial potentials `v_init` (V_m − E_L), at rest.
     pub fn new(consts: &[Consts], v_init: &[f64]) -> Self {
         let n = v_init.len();
-        AlphaArrays {
-            y: v_init.to_vec(),
-            i_ex: vec![0.0; n],
-            di_ex: vec![0.0; n],
-            i_in: vec![0.0; n],
-            di_in: vec![0.0; n],
-            r: vec![0.0; n],
-            theta: consts.iter().map(|c| c.theta).collect(),
-            reset: consts.iter().map(|c| c.reset).collect(),
-            ref_steps: consts.iter().map(|c| c.ref_steps as f64).collect(),
-            i_e: consts.iter().map(|c| c.i_e).collect(),
-        }
+        let z = vec![0.0; n];
+        AlphaArrays { y: v_init.to_vec(), i_ex: z.clone(), di_ex: z.clone(), i_in: z.clone(), di_in: z.clone(), r: z, c: ConstArrays::new(consts) }
     }
 
-    fn columns(&mut self) -> [&mut Vec<f64>; 10] {
-        [&mut self.y, &mut self.i_ex, &mut self.di_ex, &mut self.i_in, &mut self.di_in, &mut self.r, &mut self.theta, &mut self.reset, &mut self.ref_steps, &mut self.i_e]
+    fn state(&mut self) -> [&mut Vec<f64>; 6] {
+        [&mut self.y, &mut self.i_ex, &mut self.di_ex, &mut self.i_in, &mut self.di_in, &mut self.r]
     }
 }
 
@@ -179,9 +163,10 @@ impl Arrays for AlphaArrays {
     }
     fn append(&mut self, o: &Self) {
         let mut o = o.clone();
-        for (a, b) in self.columns().into_iter().zip(o.columns()) {
+        for (a, b) in self.state().into_iter().zip(o.state()) {
             a.extend_from_slice(b);
         }
+        self.c.append(&o.c);
     }
     fn observed(&self) -> (&[f64], &[f64]) {
         (&self.y, &self.y)
@@ -207,11 +192,10 @@ impl Model for IafPscAlpha {
     fn padded(&self, a: &AlphaArrays, n: usize) -> AlphaArrays {
         let mut out = a.clone();
         let n = n.max(a.y.len());
-        for v in out.columns() {
+        for v in out.state() {
             v.resize(n, 0.0);
         }
-        out.theta.resize(a.y.len(), 0.0);
-        out.theta.resize(n, f64::INFINITY);
+        out.c.pad(n);
         out
     }
     #[inline(always)]
@@ -219,7 +203,7 @@ impl Model for IafPscAlpha {
         let (s_ex, s_inh) = s_in.split_at(stride);
         let n = hi - lo;
         let (y, i_ex, di_ex, i_in, di_in, r) = (&mut a.y[lo..hi], &mut a.i_ex[lo..hi], &mut a.di_ex[lo..hi], &mut a.i_in[lo..hi], &mut a.di_in[lo..hi], &mut a.r[lo..hi]);
-        let (theta, reset, ref_steps, i_e) = (&a.theta[lo..hi], &a.reset[lo..hi], &a.ref_steps[lo..hi], &a.i_e[lo..hi]);
+        let (theta, reset, ref_steps, i_e) = (&a.c.theta[lo..hi], &a.c.reset[lo..hi], &a.c.ref_steps[lo..hi], &a.c.i_e[lo..hi]);
         let (i0, s_ex, s_inh, fired) = (&cur[lo..hi], &s_ex[lo..hi], &s_inh[lo..hi], &mut fired[lo..hi]);
         let mut any = 0u8;
         for k in 0..n {

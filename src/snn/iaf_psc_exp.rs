@@ -174,19 +174,10 @@ impl IafPscExp {
     }
 }
 
-/// The per-neuron arrays: state (y, I_ex, I_in, refractory count) and constants (θ, reset,
-/// refractory steps, I_e, relative to E_L). The refractory count is held as an f64 (an exact
-/// small integer), so that every array has 8-byte lanes.
+/// The per-neuron constants of the `iaf_psc_*` models, one array each (relative to E_L as in
+/// [`Consts`]; the refractory period as an exact f64, so that every array has 8-byte lanes).
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct IafArrays {
-    /// V_m − E_L (mV).
-    pub y: Vec<f64>,
-    /// Excitatory synaptic current (pA).
-    pub i_ex: Vec<f64>,
-    /// Inhibitory synaptic current (pA).
-    pub i_in: Vec<f64>,
-    /// Refractory steps left.
-    pub r: Vec<f64>,
+pub struct ConstArrays {
     /// θ − E_L (mV).
     pub theta: Vec<f64>,
     /// V_reset − E_L (mV).
@@ -197,21 +188,55 @@ pub struct IafArrays {
     pub i_e: Vec<f64>,
 }
 
-impl IafArrays {
-    /// Neurons with the constants `consts`, initial potentials `v_init` (V_m − E_L), no current,
-    /// not refractory.
-    pub fn new(consts: &[Consts], v_init: &[f64]) -> Self {
-        let n = v_init.len();
-        IafArrays {
-            y: v_init.to_vec(),
-            i_ex: vec![0.0; n],
-            i_in: vec![0.0; n],
-            r: vec![0.0; n],
+impl ConstArrays {
+    /// The arrays of `consts`.
+    pub fn new(consts: &[Consts]) -> Self {
+        ConstArrays {
             theta: consts.iter().map(|c| c.theta).collect(),
             reset: consts.iter().map(|c| c.reset).collect(),
             ref_steps: consts.iter().map(|c| c.ref_steps as f64).collect(),
             i_e: consts.iter().map(|c| c.i_e).collect(),
         }
+    }
+
+    /// Append `o`'s neurons.
+    pub fn append(&mut self, o: &Self) {
+        self.theta.extend_from_slice(&o.theta);
+        self.reset.extend_from_slice(&o.reset);
+        self.ref_steps.extend_from_slice(&o.ref_steps);
+        self.i_e.extend_from_slice(&o.i_e);
+    }
+
+    /// Padded to `n` neurons with idle ones: an infinite threshold (they never fire), zeros.
+    pub fn pad(&mut self, n: usize) {
+        self.theta.resize(n, f64::INFINITY);
+        for v in [&mut self.reset, &mut self.ref_steps, &mut self.i_e] {
+            v.resize(n, 0.0);
+        }
+    }
+}
+
+/// The per-neuron arrays: state (y, I_ex, I_in, refractory count as an exact f64) and constants.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct IafArrays {
+    /// V_m − E_L (mV).
+    pub y: Vec<f64>,
+    /// Excitatory synaptic current (pA).
+    pub i_ex: Vec<f64>,
+    /// Inhibitory synaptic current (pA).
+    pub i_in: Vec<f64>,
+    /// Refractory steps left.
+    pub r: Vec<f64>,
+    /// Per-neuron constants.
+    pub c: ConstArrays,
+}
+
+impl IafArrays {
+    /// Neurons with the constants `consts`, initial potentials `v_init` (V_m − E_L), no current,
+    /// not refractory.
+    pub fn new(consts: &[Consts], v_init: &[f64]) -> Self {
+        let n = v_init.len();
+        IafArrays { y: v_init.to_vec(), i_ex: vec![0.0; n], i_in: vec![0.0; n], r: vec![0.0; n], c: ConstArrays::new(consts) }
     }
 }
 
@@ -220,18 +245,10 @@ impl super::model::Arrays for IafArrays {
         self.y.len()
     }
     fn append(&mut self, o: &Self) {
-        for (a, b) in [
-            (&mut self.y, &o.y),
-            (&mut self.i_ex, &o.i_ex),
-            (&mut self.i_in, &o.i_in),
-            (&mut self.r, &o.r),
-            (&mut self.theta, &o.theta),
-            (&mut self.reset, &o.reset),
-            (&mut self.ref_steps, &o.ref_steps),
-            (&mut self.i_e, &o.i_e),
-        ] {
+        for (a, b) in [(&mut self.y, &o.y), (&mut self.i_ex, &o.i_ex), (&mut self.i_in, &o.i_in), (&mut self.r, &o.r)] {
             a.extend_from_slice(b);
         }
+        self.c.append(&o.c);
     }
     fn observed(&self) -> (&[f64], &[f64]) {
         (&self.y, &self.y)
@@ -257,10 +274,10 @@ impl super::model::Model for IafPscExp {
     fn padded(&self, a: &IafArrays, n: usize) -> IafArrays {
         let mut out = a.clone();
         let n = n.max(a.y.len());
-        for v in [&mut out.y, &mut out.i_ex, &mut out.i_in, &mut out.r, &mut out.reset, &mut out.ref_steps, &mut out.i_e] {
+        for v in [&mut out.y, &mut out.i_ex, &mut out.i_in, &mut out.r] {
             v.resize(n, 0.0);
         }
-        out.theta.resize(n, f64::INFINITY);
+        out.c.pad(n);
         out
     }
     /// The pass of every neuron, written without branches so that the loop vectoriser turns it
@@ -281,7 +298,7 @@ impl super::model::Model for IafPscExp {
         let (s_ex, s_inh) = s_in.split_at(stride);
         let n = hi - lo;
         let (y, i_ex, i_in, r) = (&mut a.y[lo..hi], &mut a.i_ex[lo..hi], &mut a.i_in[lo..hi], &mut a.r[lo..hi]);
-        let (theta, reset, ref_steps, i_e) = (&a.theta[lo..hi], &a.reset[lo..hi], &a.ref_steps[lo..hi], &a.i_e[lo..hi]);
+        let (theta, reset, ref_steps, i_e) = (&a.c.theta[lo..hi], &a.c.reset[lo..hi], &a.c.ref_steps[lo..hi], &a.c.i_e[lo..hi]);
         let (i0, s_ex, s_inh, fired) = (&cur[lo..hi], &s_ex[lo..hi], &s_inh[lo..hi], &mut fired[lo..hi]);
         let mut any = 0u8;
         for k in 0..n {

@@ -139,34 +139,20 @@ impl EventRing {
         }
         self.len[s] = 0;
     }
-
-    /// Add the events of `step`'s slot into `input` (indexed by target) and clear the slot.
-    #[inline(always)]
-    pub fn drain_into(&mut self, step: u64, input: &mut [f64]) {
-        let s = (step & self.mask) as usize;
-        let n = self.len[s] as usize;
-        if n == 0 {
-            return;
-        }
-        let inline = n.min(INLINE);
-        let (t, w) = (&self.targets[s * INLINE..s * INLINE + inline], &self.weights[s * INLINE..s * INLINE + inline]);
-        for (&t, &w) in t.iter().zip(w) {
-            input[t as usize] += w;
-        }
-        if n > INLINE {
-            let spill = &mut self.spill[s];
-            for &(t, w) in spill.iter() {
-                input[t as usize] += w;
-            }
-            spill.clear();
-        }
-        self.len[s] = 0;
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    impl EventRing {
+        /// Add the events of `step`'s slot into `input` and empty the slot, leaving the sums.
+        fn drain_into(&mut self, step: u64, input: &mut [f64]) {
+            self.add_slot_into(step, input);
+            let mut scratch = vec![0.0; input.len()];
+            self.clear_slot(step, &mut scratch);
+        }
+    }
 
     #[test]
     fn event_ring_sums_like_the_dense_ring() {
@@ -187,18 +173,17 @@ mod tests {
         assert_eq!(again, vec![0.0; 3], "drained slots are empty");
     }
 
-    /// Adding a slot and clearing it afterwards gives the drain's sums and leaves the input and
-    /// the slot empty, spilled events included.
+    /// Adding a slot and clearing it afterwards gives the dense ring's sums and leaves the input
+    /// and the slot empty, spilled events included.
     #[test]
-    fn add_then_clear_equals_drain_and_leaves_zeros() {
-        let (mut a, mut b) = (EventRing::new(10), EventRing::new(10));
+    fn add_then_clear_sums_like_the_dense_ring_and_leaves_zeros() {
+        let (mut a, mut b) = (Ring::new(5, 10), EventRing::new(10));
         for k in 0..3 * INLINE {
-            for r in [&mut a, &mut b] {
-                r.add(7, k % 5, 0.1 + k as f64 * 1e-17);
-            }
+            a.add(7, k % 5, 0.1 + k as f64 * 1e-17);
+            b.add(7, k % 5, 0.1 + k as f64 * 1e-17);
         }
-        let (mut x, mut y) = (vec![0.0; 5], vec![0.0; 5]);
-        a.drain_into(7, &mut x);
+        let x = a.row_mut(7).to_vec();
+        let mut y = vec![0.0; 5];
         b.add_slot_into(7, &mut y);
         assert_eq!(x.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), y.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
         b.clear_slot(7, &mut y);
