@@ -2,7 +2,7 @@
 """f–I curve of one iaf_psc_exp neuron with the Maass et al. (2002) constants in NEST 3.10
 (tau_m 30 ms, C_m 30 nF, E_L 0, V_th 15 mV, V_reset 13.5 mV, V_m(0) = 13.5 mV, h = 0.1 ms):
 spike count in 1000 ms and the first three spike stamps for constant currents I_e (pA) and both
-refractory periods. The unit test `reservoir::lif::neuron::tests::f_i_curve_matches_nest` holds
+refractory periods. The unit test `snn::iaf_psc_exp::tests::f_i_curve_matches_nest` holds
 these numbers.
 
     python3 nest_lif_fi.py

@@ -250,14 +250,15 @@ impl<'a, M: Model> Part<'a, M> {
             st.spike_events += (net.static_out(j).len() + r.len()) as u64;
             // Consecutive synapses with the same Δ (bits) and time constants share the factors
             // (identical inputs of the same pure functions: same bits).
-            let mut memo: Option<(u64, Tsodyks, Factors)> = None;
+            let mut memo: Option<([u64; 4], Factors)> = None;
             for syn in &mut tso[r] {
                 let h = t - syn.t_last;
+                let key = syn.factors_key(h);
                 let f = match memo {
-                    Some((hb, ref proto, f)) if hb == h.to_bits() && proto.same_taus(syn) => f,
+                    Some((k, f)) if k == key => f,
                     _ => {
                         let f = syn.factors(h);
-                        memo = Some((h.to_bits(), *syn, f));
+                        memo = Some((key, f));
                         f
                     }
                 };

@@ -1,8 +1,8 @@
 //! The step's spike scan: which neurons' flags are set after a neuron pass. A step with a spike
 //! has one or a few flags set among all the neurons', so the flags are read eight at a time as
 //! one word and only a non-zero word is looked into (its set bytes found with trailing_zeros);
-//! a byte-by-byte scan was a quarter of a Poisson-input Maass run. Used by both spiking engines
-//! (`snn::engine`, `reservoir::lif::engine`).
+//! a byte-by-byte scan was a quarter of a Poisson-input Maass run. Used by the engine (`snn::engine`)
+//! for every neuron model.
 
 /// Append to `out`, ascending, the indices below `n` whose flag in `flags` is non-zero (indices
 /// ≥ `n` are padding and are skipped).

@@ -124,12 +124,11 @@ impl Tsodyks {
         Factors { fu, fy, gr, kxy }
     }
 
-    /// Whether `other` has bit-identical time constants (so identical [`Factors`] for a Δ).
+    /// The inputs of [`Tsodyks::factors`] for interval `h`, as bits: equal keys give identical
+    /// [`Factors`].
     #[inline]
-    pub fn same_taus(&self, other: &Tsodyks) -> bool {
-        self.tau_fac.to_bits() == other.tau_fac.to_bits()
-            && self.tau_psc.to_bits() == other.tau_psc.to_bits()
-            && self.tau_rec.to_bits() == other.tau_rec.to_bits()
+    pub fn factors_key(&self, h: f64) -> [u64; 4] {
+        [h.to_bits(), self.tau_fac.to_bits(), self.tau_psc.to_bits(), self.tau_rec.to_bits()]
     }
 
     /// Process a presynaptic spike at time `t` (ms, the stamp time); returns the delivered
