@@ -250,15 +250,17 @@ impl<'a, M: Model> Part<'a, M> {
             st.spike_events += (net.static_out(j).len() + r.len()) as u64;
             // Consecutive synapses with the same Δ (bits) and time constants share the factors
             // (identical inputs of the same pure functions: same bits).
+            // The key is compared word by word: as one array it was spilled and reloaded as
+            // 16-byte words (a store-forwarding stall, 16 % of this function).
             let mut memo: Option<([u64; 4], Factors)> = None;
             for syn in &mut tso[r] {
                 let h = t - syn.t_last;
-                let key = syn.factors_key(h);
+                let [k0, k1, k2, k3] = syn.factors_key(h);
                 let f = match memo {
-                    Some((k, f)) if k == key => f,
+                    Some(([m0, m1, m2, m3], f)) if k0 == m0 && k1 == m1 && k2 == m2 && k3 == m3 => f,
                     _ => {
                         let f = syn.factors(h);
-                        memo = Some((key, f));
+                        memo = Some(([k0, k1, k2, k3], f));
                         f
                     }
                 };

@@ -200,21 +200,22 @@ impl Model for IafPscAlpha {
     }
     #[inline(always)]
     fn update<const SCALAR: bool>(&self, a: &mut AlphaArrays, lo: usize, hi: usize, cur: &[f64], s_in: &[f64], stride: usize, fired: &mut [u8]) -> bool {
+        // The constants as values: read through `self` inside the `r = 0` select, they would be
+        // fetched with masked gathers on AVX-512.
+        let p = *self;
         let (s_ex, s_inh) = s_in.split_at(stride);
-        let n = hi - lo;
-        let (y, i_ex, di_ex, i_in, di_in, r) = (&mut a.y[lo..hi], &mut a.i_ex[lo..hi], &mut a.di_ex[lo..hi], &mut a.i_in[lo..hi], &mut a.di_in[lo..hi], &mut a.r[lo..hi]);
-        let (theta, reset, ref_steps, i_e) = (&a.c.theta[lo..hi], &a.c.reset[lo..hi], &a.c.ref_steps[lo..hi], &a.c.i_e[lo..hi]);
-        let (i0, s_ex, s_inh, fired) = (&cur[lo..hi], &s_ex[lo..hi], &s_inh[lo..hi], &mut fired[lo..hi]);
-        let mut any = 0u8;
-        for k in 0..n {
+        let c = &a.c;
+        let state = [&mut a.y[lo..hi], &mut a.i_ex[lo..hi], &mut a.di_ex[lo..hi], &mut a.i_in[lo..hi], &mut a.di_in[lo..hi], &mut a.r[lo..hi]];
+        let inputs = [&c.theta[lo..hi], &c.reset[lo..hi], &c.ref_steps[lo..hi], &c.i_e[lo..hi], &cur[lo..hi], &s_ex[lo..hi], &s_inh[lo..hi]];
+        super::lanes::pass::<SCALAR, 6, 7, _>(state, inputs, &mut fired[lo..hi], |s, x, k| {
+            let [y, i_ex, di_ex, i_in, di_in, r] = s;
+            let [theta, reset, ref_steps, i_e, i0, s_ex, s_in] = x;
             let mut l = Lane { y: y[k], i_ex: i_ex[k], di_ex: di_ex[k], i_in: i_in[k], di_in: di_in[k], r: r[k] };
             let c = LaneConsts { theta: theta[k], reset: reset[k], ref_steps: ref_steps[k], i_e: i_e[k] };
-            let f = if SCALAR { lane_outlined(self, &c, &mut l, i0[k], s_ex[k], s_inh[k]) } else { lane(self, &c, &mut l, i0[k], s_ex[k], s_inh[k]) };
+            let f = lane(&p, &c, &mut l, i0[k], s_ex[k], s_in[k]);
             (y[k], i_ex[k], di_ex[k], i_in[k], di_in[k], r[k]) = (l.y, l.i_ex, l.di_ex, l.i_in, l.di_in, l.r);
-            fired[k] = f;
-            any |= f;
-        }
-        any != 0
+            f
+        })
     }
 }
 
@@ -267,12 +268,6 @@ pub fn lane(p: &IafPscAlpha, c: &LaneConsts, l: &mut Lane, i0: f64, s_ex: f64, s
     l.r = if spike { c.ref_steps } else { rv };
     l.y = if spike { c.reset } else { yv };
     spike as u8
-}
-
-/// [`lane`] behind a call the optimiser keeps (the `scalar` level: no packed arithmetic).
-#[inline(never)]
-fn lane_outlined(p: &IafPscAlpha, c: &LaneConsts, l: &mut Lane, i0: f64, s_ex: f64, s_in: f64) -> u8 {
-    lane(p, c, l, i0, s_ex, s_in)
 }
 
 crate::simd::multiversion! {

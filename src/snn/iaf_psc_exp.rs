@@ -280,13 +280,13 @@ impl super::model::Model for IafPscExp {
         out.c.pad(n);
         out
     }
-    /// The pass of every neuron, written without branches so that the loop vectoriser turns it
-    /// into packed code of the level's width; per neuron, with `free = (r = 0)`:
+    /// The pass of every neuron ([`super::lanes::pass`]), written without branches so that each
+    /// block becomes packed code of the level's width; per neuron, with `free = (r = 0)`:
     ///
     /// ```text
     /// y' = y·P22 + I_ex·P21ex + I_in·P21in + (I_e + I_0)·P20      (computed always, kept if free)
     /// y  ← free ? y' : y;            r ← free ? r : r − 1
-    /// I_ex ← I_ex·P11ex + S_ex;      I_in ← I_in·P11in + S_in;     S_ex, S_in ← 0
+    /// I_ex ← I_ex·P11ex + S_ex;      I_in ← I_in·P11in + S_in
     /// spike = y ≥ θ − E_L;           r ← spike ? t_ref/h : r;      y ← spike ? V_reset − E_L : y
     /// ```
     ///
@@ -294,23 +294,18 @@ impl super::model::Model for IafPscExp {
     /// value computed while refractory is discarded by a select, never used).
     #[inline(always)]
     fn update<const SCALAR: bool>(&self, a: &mut IafArrays, lo: usize, hi: usize, cur: &[f64], s_in: &[f64], stride: usize, fired: &mut [u8]) -> bool {
-        let p = &self.prop;
+        // The propagators as values: read through `self` inside the `r = 0` select, they were
+        // fetched with masked gathers on AVX-512.
+        let p = self.prop;
         let (s_ex, s_inh) = s_in.split_at(stride);
-        let n = hi - lo;
-        let (y, i_ex, i_in, r) = (&mut a.y[lo..hi], &mut a.i_ex[lo..hi], &mut a.i_in[lo..hi], &mut a.r[lo..hi]);
-        let (theta, reset, ref_steps, i_e) = (&a.c.theta[lo..hi], &a.c.reset[lo..hi], &a.c.ref_steps[lo..hi], &a.c.i_e[lo..hi]);
-        let (i0, s_ex, s_inh, fired) = (&cur[lo..hi], &s_ex[lo..hi], &s_inh[lo..hi], &mut fired[lo..hi]);
-        let mut any = 0u8;
-        for k in 0..n {
-            let f = if SCALAR {
-                lane_outlined(p, theta[k], reset[k], ref_steps[k], i_e[k], &mut y[k], &mut i_ex[k], &mut i_in[k], &mut r[k], i0[k], s_ex[k], s_inh[k])
-            } else {
-                lane(p, theta[k], reset[k], ref_steps[k], i_e[k], &mut y[k], &mut i_ex[k], &mut i_in[k], &mut r[k], i0[k], s_ex[k], s_inh[k])
-            };
-            fired[k] = f;
-            any |= f;
-        }
-        any != 0
+        let c = &a.c;
+        let state = [&mut a.y[lo..hi], &mut a.i_ex[lo..hi], &mut a.i_in[lo..hi], &mut a.r[lo..hi]];
+        let inputs = [&c.theta[lo..hi], &c.reset[lo..hi], &c.ref_steps[lo..hi], &c.i_e[lo..hi], &cur[lo..hi], &s_ex[lo..hi], &s_inh[lo..hi]];
+        super::lanes::pass::<SCALAR, 4, 7, _>(state, inputs, &mut fired[lo..hi], |s, x, l| {
+            let [y, i_ex, i_in, r] = s;
+            let [theta, reset, ref_steps, i_e, i0, s_ex, s_in] = x;
+            lane(&p, theta[l], reset[l], ref_steps[l], i_e[l], &mut y[l], &mut i_ex[l], &mut i_in[l], &mut r[l], i0[l], s_ex[l], s_in[l])
+        })
     }
 }
 
@@ -328,13 +323,6 @@ fn lane(p: &Propagators, theta: f64, reset: f64, ref_steps: f64, i_e: f64, y: &m
     *r = if spike { ref_steps } else { rv };
     *y = if spike { reset } else { yv };
     spike as u8
-}
-
-/// [`lane`] behind a call the optimiser keeps (the `scalar` level: no packed arithmetic).
-#[inline(never)]
-#[allow(clippy::too_many_arguments)]
-fn lane_outlined(p: &Propagators, theta: f64, reset: f64, ref_steps: f64, i_e: f64, y: &mut f64, i_ex: &mut f64, i_in: &mut f64, r: &mut f64, i0: f64, s_ex: f64, s_in: f64) -> u8 {
-    lane(p, theta, reset, ref_steps, i_e, y, i_ex, i_in, r, i0, s_ex, s_in)
 }
 
 crate::simd::multiversion! {

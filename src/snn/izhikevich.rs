@@ -111,8 +111,8 @@ fn step_outlined(p: &IzhParams, h: f64, v: &mut f64, u: &mut f64, i: f64, s: f64
 }
 
 /// Neurons per block of the vectorised pass: the simulator pads its neuron arrays to a multiple
-/// of this (8 f64 = one AVX-512 register, two AVX2, four SSE2).
-pub const LANES: usize = 8;
+/// of this (8 f64 = one AVX-512 register, two AVX2, four SSE2; [`super::lanes::BLOCK`]).
+pub const LANES: usize = super::lanes::BLOCK;
 
 /// One step of every neuron: `v`, `u` updated in place, `s` the spike slot of this step (read
 /// only: the engine zeroes the entries it wrote), `i` the currents stored in the previous step; `fired[k]` = 1 if neuron k fired.
@@ -120,7 +120,10 @@ pub const LANES: usize = 8;
 /// [`LANES`], so that the vector loop has no remainder).
 ///
 /// A branch-free loop over zipped slices (no bounds checks), which the loop vectoriser turns into
-/// vector code of the width the caller is compiled for (see [`super::engine`]). Every lane keeps
+/// vector code of the width the caller is compiled for (see [`super::engine`]). Not
+/// [`super::lanes::pass`]: with two state variables, its blocks are vectorised across blocks
+/// (a gather per variable and lane, the pass 6× slower on AVX-512, docs/performance.md "Engine
+/// changes, A/B"), while the few overlap checks of this loop cost little. Every lane keeps
 /// [`step`]'s IEEE operations and their order (Rust never contracts to FMA nor reassociates),
 /// so the results are bit-identical to [`step`] at any width.
 #[inline(always)]

@@ -11,6 +11,7 @@
 //! | [`time`] | 0.1 ms grid, integer steps/stamps, delay rounding `floor(d/h + 0.5)`, the never-delivered last `min_delay` slice | §1.1 |
 //! | [`ring`] | ring buffers: dense slot-major rows, and sparse per-slot spike event lists (used) | §1.1 |
 //! | [`model`] | the neuron-model trait: shared constants, per-neuron arrays, receptors, one update per step | §1.10 |
+//! | [`lanes`] | the vectorised pass of a lane function over a population, in blocks without overlap checks | §1.10 |
 //! | [`izhikevich`] | `izhikevich`: forward Euler in NEST's operation order | §1.2 |
 //! | [`iaf_psc_exp`] | `iaf_psc_exp`: exact integration, two receptors (excitatory, inhibitory) | §3.1 |
 //! | [`step_current`] | `step_current_generator` | §1.3 |
@@ -44,6 +45,7 @@ pub mod iaf_psc_alpha;
 pub mod input_tally;
 pub mod iaf_psc_exp;
 pub mod izhikevich;
+pub mod lanes;
 pub mod liquid_state;
 pub mod model;
 pub mod network;

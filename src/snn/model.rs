@@ -25,7 +25,7 @@ pub trait Model: Clone + Debug + Send + Sync {
     /// Receptor ports: spike inputs with their own ring (NEST's `SYN_EX`/`SYN_IN`, …).
     const RECEPTORS: usize;
     /// Populations are padded to a multiple of this with idle neurons ([`Model::padded`]).
-    const LANES: usize = 8;
+    const LANES: usize = super::lanes::BLOCK;
     /// The receptor a spike of weight `w` enters (NEST's `handle(SpikeEvent&)`).
     fn receptor(w: f64) -> usize;
     /// Whether `other`'s shared constants are bit-identical to this one's, so one update call may
