@@ -1,19 +1,20 @@
-//! The vectorised neuron pass of every model ([`super::model::Model::update`]): one lane
-//! function (one neuron's step on its state variables and inputs) run over a population in
-//! blocks of [`BLOCK`] neurons, so that the compiler turns each block into packed code of the
-//! width of the [`crate::simd::Simd`] level it is compiled for (one AVX-512 register of f64 per
-//! variable, two AVX2, four SSE2).
+//! A vectorised neuron pass ([`super::model::Model::update`]): one lane function (one neuron's
+//! step on its state variables and inputs) run over a population in blocks of [`BLOCK`]
+//! neurons, so that the compiler turns each block into packed code of the width of the
+//! [`crate::simd::Simd`] level it is compiled for (one AVX-512 register of f64 per variable, two
+//! AVX2, four SSE2). `iaf_psc_exp` and `iaf_psc_alpha` use it; `izhikevich` keeps a zipped loop
+//! (see `izhikevich::step_all`).
 //!
 //! Each block's variables are copied into local arrays, stepped lane by lane and copied back.
 //! A local array overlaps nothing, so the block needs no run-time overlap checks: looping over
 //! the population's arrays directly, LLVM checks every pair of arrays for overlap in every step
-//! (it cannot see that the arrays of a struct are distinct), which cost ≈ 1/3 of Maass's column's
-//! step at 136 neurons (docs/performance.md "Engine changes, A/B"). Every lane performs the lane
-//! function's IEEE operations in its order (Rust neither contracts to FMA nor reassociates), so
-//! every width gives the bits of the one-neuron step; the `scalar` level calls the lane function
-//! neuron by neuron behind a call the optimiser keeps (no packed arithmetic). The neurons after
-//! the last whole block (populations are padded to a whole block by the engine; tests use any
-//! length) form a last, partial block.
+//! (it cannot see that the arrays of a struct are distinct), which cost ≈ 35 % of the engine's
+//! loop for Maass's column at 136 neurons (docs/performance.md "Engine changes, A/B"). Every
+//! lane performs the lane function's IEEE operations in its order (Rust neither contracts to FMA
+//! nor reassociates), so every width gives the bits of the one-neuron step; the `scalar` level
+//! calls the lane function neuron by neuron behind a call the optimiser keeps (no packed
+//! arithmetic). The neurons after the last whole block (populations are padded to whole blocks
+//! by the engine; tests use any length) form a last, partial block.
 
 /// Neurons per block: 8 f64 = one AVX-512 register (two AVX2, four SSE2).
 pub const BLOCK: usize = 8;
