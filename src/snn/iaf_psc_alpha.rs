@@ -203,10 +203,8 @@ impl Model for IafPscAlpha {
         // The constants as values: read through `self` inside the `r = 0` select, they would be
         // fetched with masked gathers on AVX-512.
         let p = *self;
-        let (s_ex, s_inh) = s_in.split_at(stride);
-        let c = &a.c;
+        let inputs = a.c.lane_inputs(lo, hi, cur, s_in, stride);
         let state = [&mut a.y[lo..hi], &mut a.i_ex[lo..hi], &mut a.di_ex[lo..hi], &mut a.i_in[lo..hi], &mut a.di_in[lo..hi], &mut a.r[lo..hi]];
-        let inputs = [&c.theta[lo..hi], &c.reset[lo..hi], &c.ref_steps[lo..hi], &c.i_e[lo..hi], &cur[lo..hi], &s_ex[lo..hi], &s_inh[lo..hi]];
         super::lanes::pass::<SCALAR, 6, 7, _>(state, inputs, &mut fired[lo..hi], |s, x, k| {
             let [y, i_ex, di_ex, i_in, di_in, r] = s;
             let [theta, reset, ref_steps, i_e, i0, s_ex, s_in] = x;

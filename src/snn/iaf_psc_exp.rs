@@ -207,6 +207,15 @@ impl ConstArrays {
         self.i_e.extend_from_slice(&o.i_e);
     }
 
+    /// The read-only inputs of the iaf lane functions for neurons `lo .. hi`, in the order θ,
+    /// reset, t_ref, I_e, the current `cur`, and the two receptors' spike slots of `s_in`
+    /// (excitatory, inhibitory, `stride` apart; [`super::model::Model::update`]).
+    #[inline(always)]
+    pub fn lane_inputs<'a>(&'a self, lo: usize, hi: usize, cur: &'a [f64], s_in: &'a [f64], stride: usize) -> [&'a [f64]; 7] {
+        let (s_ex, s_inh) = s_in.split_at(stride);
+        [&self.theta[lo..hi], &self.reset[lo..hi], &self.ref_steps[lo..hi], &self.i_e[lo..hi], &cur[lo..hi], &s_ex[lo..hi], &s_inh[lo..hi]]
+    }
+
     /// Padded to `n` neurons with idle ones: an infinite threshold (they never fire), zeros.
     pub fn pad(&mut self, n: usize) {
         self.theta.resize(n, f64::INFINITY);
@@ -297,10 +306,8 @@ impl super::model::Model for IafPscExp {
         // The propagators as values: read through `self` inside the `r = 0` select, they were
         // fetched with masked gathers on AVX-512.
         let p = self.prop;
-        let (s_ex, s_inh) = s_in.split_at(stride);
-        let c = &a.c;
+        let inputs = a.c.lane_inputs(lo, hi, cur, s_in, stride);
         let state = [&mut a.y[lo..hi], &mut a.i_ex[lo..hi], &mut a.i_in[lo..hi], &mut a.r[lo..hi]];
-        let inputs = [&c.theta[lo..hi], &c.reset[lo..hi], &c.ref_steps[lo..hi], &c.i_e[lo..hi], &cur[lo..hi], &s_ex[lo..hi], &s_inh[lo..hi]];
         super::lanes::pass::<SCALAR, 4, 7, _>(state, inputs, &mut fired[lo..hi], |s, x, l| {
             let [y, i_ex, i_in, r] = s;
             let [theta, reset, ref_steps, i_e, i0, s_ex, s_in] = x;

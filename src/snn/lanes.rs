@@ -102,7 +102,7 @@ mod tests {
                     assert_eq!(b[k], -(k as f64) - 1.0);
                     assert_eq!(fired[k], (101 * k >= 500) as u8);
                 }
-                assert_eq!(any, n > 4);
+                assert_eq!(any, (0..n).any(|k| 101 * k >= 500), "n {n}: whether any fired");
             }
         }
     }
