@@ -41,7 +41,7 @@ use super::poisson::Trains;
 use super::ring::EventRing;
 use super::sim::{Delivery, Observer, Outcome, Source, Stats};
 use super::time::stamp_ms;
-use super::tsodyks::{Factors, Tsodyks};
+use super::tsodyks::{FactorMemo, Tsodyks};
 use crate::error::{Error, Result};
 use crate::simd::Simd;
 
@@ -248,22 +248,9 @@ impl<'a, M: Model> Part<'a, M> {
             }
             let r = net.tsodyks_range(j);
             st.spike_events += (net.static_out(j).len() + r.len()) as u64;
-            // Consecutive synapses with the same Δ (bits) and time constants share the factors
-            // (identical inputs of the same pure functions: same bits).
-            // The key is compared word by word: as one array it was spilled and reloaded as
-            // 16-byte words (a store-forwarding stall, 16 % of this function).
-            let mut memo: Option<([u64; 4], Factors)> = None;
+            let mut memo = FactorMemo::default();
             for syn in &mut tso[r] {
-                let h = t - syn.t_last;
-                let [k0, k1, k2, k3] = syn.factors_key(h);
-                let f = match memo {
-                    Some(([m0, m1, m2, m3], f)) if k0 == m0 && k1 == m1 && k2 == m2 && k3 == m3 => f,
-                    _ => {
-                        let f = syn.factors(h);
-                        memo = Some(([k0, k1, k2, k3], f));
-                        f
-                    }
-                };
+                let f = memo.get(syn, t - syn.t_last);
                 let w = syn.on_spike_with(t, &f);
                 let r = M::receptor(w);
                 rings[r].add(m + syn.delay as u64, syn.target as usize, w);

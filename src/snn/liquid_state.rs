@@ -150,3 +150,46 @@ impl Observer for LiquidState {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// Both states against their definitions (module doc), computed from the whole spike list:
+    /// spikes on readout stamps, just inside and outside the window, before the first readout
+    /// and after the last, neurons that are not read out, and every window/interval relation
+    /// (window shorter than, equal to and several times the interval).
+    #[test]
+    fn states_match_their_definitions() {
+        let tau = 30.0;
+        for (first, interval, window, p) in [(7u64, 5u64, 12u64, 0.3), (1, 4, 4, 0.5), (20, 10, 3, 0.2), (3, 1, 9, 0.1), (6, 6, 30, 0.4)] {
+            let (n, readout) = (9usize, [2usize, 0]);
+            let steps = first + n as u64 * interval + 5;
+            let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(first + 100 * interval);
+            let mut obs = LiquidState::new(&readout, 3, first, interval, n, window, tau);
+            let mut stamps: Vec<Vec<u64>> = vec![vec![]; 3];
+            for m in 0..steps {
+                for (i, st) in stamps.iter_mut().enumerate() {
+                    if r.random_bool(p) {
+                        obs.spike(i, m + 1);
+                        st.push(m + 1);
+                    }
+                }
+                obs.step_end(m, &[], &[]);
+            }
+            assert_eq!(obs.emitted(), n);
+            for k in 0..n {
+                let rk = first + k as u64 * interval;
+                for (c, &i) in readout.iter().enumerate() {
+                    let e = |s: u64| (-(((rk - s) as f64) * H) / tau).exp();
+                    let sum = stamps[i].iter().filter(|&&s| s < rk && s + window > rk).fold(0.0, |a, &s| a + e(s));
+                    let last = stamps[i].iter().filter(|&&s| s <= rk).last().map_or(0.0, |&s| e(s));
+                    let at = format!("first {first}, interval {interval}, window {window}, row {k}, neuron {i}");
+                    assert_eq!(obs.window_sum[k * 2 + c].to_bits(), sum.to_bits(), "window sum, {at}");
+                    assert_eq!(obs.last_spike[k * 2 + c].to_bits(), last.to_bits(), "last spike, {at}");
+                }
+            }
+        }
+    }
+}

@@ -113,22 +113,94 @@ pub struct Factors {
     pub kxy: f64,
 }
 
+/// The factors of the synapses of one presynaptic spike, each recomputed only when its own
+/// inputs change: F_u from (Δ, τ_fac), F_y from (Δ, τ_psc), G_r from (Δ, τ_rec), K_xy from
+/// those two. Every factor is a pure function of its inputs, so a reused value has the bits a
+/// fresh computation would. The synapses of one spike share Δ (all were last updated at the
+/// neuron's previous spike) and a class shares its τs; the LSM's four classes also share τ_psc
+/// (docs/models.md §2.4), so an E neuron's spike into both its classes makes five libm calls, not
+/// six. (Measured: no change of the paper LSM's or a 256-neuron LSM's run time beyond the noise
+/// of machine C, docs/performance.md "What bounds the full step"; the memo lives here so that
+/// the engine knows nothing of the factors.)
+#[derive(Debug, Clone, Copy)]
+pub struct FactorMemo {
+    /// Bits of (Δ, τ_fac, τ_psc, τ_rec) of `f`, or `None` before the first synapse.
+    key: Option<[u64; 4]>,
+    f: Factors,
+}
+
+impl Default for FactorMemo {
+    fn default() -> Self {
+        FactorMemo { key: None, f: Factors { fu: 0.0, fy: 0.0, gr: 0.0, kxy: 0.0 } }
+    }
+}
+
+impl FactorMemo {
+    /// The factors of synapse `syn` for interval `h` (ms).
+    #[inline(always)]
+    pub fn get(&mut self, syn: &Tsodyks, h: f64) -> Factors {
+        let (kh, kf, kp, kr) = (h.to_bits(), syn.tau_fac.to_bits(), syn.tau_psc.to_bits(), syn.tau_rec.to_bits());
+        // Compared word by word: as one array the key was spilled and reloaded as 16-byte
+        // words (a store-forwarding stall, 16 % of the engine's deliveries).
+        match self.key {
+            Some([h0, f0, p0, r0]) if h0 == kh => {
+                if f0 == kf && p0 == kp && r0 == kr {
+                    return self.f;
+                }
+                if f0 != kf {
+                    self.f.fu = syn.fu(h);
+                }
+                if p0 != kp {
+                    self.f.fy = syn.fy(h);
+                }
+                if r0 != kr {
+                    self.f.gr = syn.gr(h);
+                }
+                if p0 != kp || r0 != kr {
+                    self.f.kxy = syn.kxy(self.f.fy, self.f.gr);
+                }
+            }
+            _ => self.f = syn.factors(h),
+        }
+        self.key = Some([kh, kf, kp, kr]);
+        self.f
+    }
+}
+
 impl Tsodyks {
     /// The factors for interval `h` (ms) with this synapse's time constants.
     #[inline]
     pub fn factors(&self, h: f64) -> Factors {
-        let fu = if self.tau_fac == 0.0 { 0.0 } else { (-h / self.tau_fac).exp() };
-        let fy = (-h / self.tau_psc).exp();
-        let gr = (-h / self.tau_rec).exp_m1();
-        let kxy = (gr * self.tau_rec - (fy - 1.0) * self.tau_psc) / (self.tau_psc - self.tau_rec);
-        Factors { fu, fy, gr, kxy }
+        let (fu, fy, gr) = (self.fu(h), self.fy(h), self.gr(h));
+        Factors { fu, fy, gr, kxy: self.kxy(fy, gr) }
     }
 
-    /// The inputs of [`Tsodyks::factors`] for interval `h`, as bits: equal keys give identical
-    /// [`Factors`].
+    /// F_u = exp(−Δ/τ_fac), 0 without facilitation.
     #[inline]
-    pub fn factors_key(&self, h: f64) -> [u64; 4] {
-        [h.to_bits(), self.tau_fac.to_bits(), self.tau_psc.to_bits(), self.tau_rec.to_bits()]
+    fn fu(&self, h: f64) -> f64 {
+        if self.tau_fac == 0.0 {
+            0.0
+        } else {
+            (-h / self.tau_fac).exp()
+        }
+    }
+
+    /// F_y = exp(−Δ/τ_psc).
+    #[inline]
+    fn fy(&self, h: f64) -> f64 {
+        (-h / self.tau_psc).exp()
+    }
+
+    /// G_r = expm1(−Δ/τ_rec).
+    #[inline]
+    fn gr(&self, h: f64) -> f64 {
+        (-h / self.tau_rec).exp_m1()
+    }
+
+    /// K_xy from F_y and G_r.
+    #[inline]
+    fn kxy(&self, fy: f64, gr: f64) -> f64 {
+        (gr * self.tau_rec - (fy - 1.0) * self.tau_psc) / (self.tau_psc - self.tau_rec)
     }
 
     /// Process a presynaptic spike at time `t` (ms, the stamp time); returns the delivered
@@ -152,5 +224,45 @@ impl Tsodyks {
         self.y += dy;
         self.t_last = t;
         self.w * dy
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    fn bits(f: &Factors) -> [u64; 4] {
+        [f.fu.to_bits(), f.fy.to_bits(), f.gr.to_bits(), f.kxy.to_bits()]
+    }
+
+    /// The memo gives, synapse after synapse, the bits of a fresh [`Tsodyks::factors`] whatever
+    /// changes between two synapses: Δ, any one τ, several, or none (the four LSM classes with
+    /// τ_fac = 0 added, and Δ repeated or not).
+    #[test]
+    fn memo_gives_the_bits_of_a_fresh_computation() {
+        let classes = [(1.0, 2.0, 813.0), (1790.0, 2.0, 399.0), (376.0, 2.0, 45.0), (21.0, 2.0, 706.0), (0.0, 3.0, 813.0), (0.0, 2.0, 813.0), (0.0, 2.0, 45.0)];
+        let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let mut memo = FactorMemo::default();
+        let mut h = 0.1;
+        let (mut reused, mut fresh) = (0, 0);
+        for _ in 0..20_000 {
+            if r.random_bool(0.3) {
+                h = r.random_range(0.1..300.0);
+            }
+            let (tau_fac, tau_psc, tau_rec) = classes[r.random_range(0..classes.len())];
+            let p = TsodyksParams { big_u: 0.5, tau_psc, tau_fac, tau_rec, u0: 0.5, x0: 1.0 };
+            let syn = p.synapse(0, 1, 1.0);
+            let want = syn.factors(h);
+            let before = memo.key;
+            let got = memo.get(&syn, h);
+            assert_eq!(bits(&got), bits(&want), "h {h}, τ ({tau_fac}, {tau_psc}, {tau_rec})");
+            if before == memo.key {
+                reused += 1;
+            } else {
+                fresh += 1;
+            }
+        }
+        assert!(reused > 1000 && fresh > 1000, "both paths taken: {reused} reused, {fresh} recomputed");
     }
 }
